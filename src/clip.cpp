@@ -1,0 +1,160 @@
+#include "keyfit/clip.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+
+namespace keyfit {
+
+ChannelKind kind_of(ChannelType type) {
+  return static_cast<int>(type) < 3 ? ChannelKind::translation : ChannelKind::rotation;
+}
+
+int axis_of(ChannelType type) { return static_cast<int>(type) % 3; }
+
+std::string_view channel_name(ChannelType type) {
+  switch (type) {
+    case ChannelType::x_position: return "Xposition";
+    case ChannelType::y_position: return "Yposition";
+    case ChannelType::z_position: return "Zposition";
+    case ChannelType::x_rotation: return "Xrotation";
+    case ChannelType::y_rotation: return "Yrotation";
+    case ChannelType::z_rotation: return "Zrotation";
+  }
+  return "?";
+}
+
+std::string_view kind_name(ChannelKind kind) {
+  return kind == ChannelKind::translation ? "translation" : "rotation";
+}
+
+int Skeleton::channel_count() const {
+  int count = 0;
+  for (const Joint& joint : joints) count += static_cast<int>(joint.channels.size());
+  return count;
+}
+
+std::span<double> Clip::channel(int c) {
+  return std::span<double>(samples).subspan(static_cast<std::size_t>(c) * frame_count,
+                                            static_cast<std::size_t>(frame_count));
+}
+
+std::span<const double> Clip::channel(int c) const {
+  return std::span<const double>(samples).subspan(static_cast<std::size_t>(c) * frame_count,
+                                                  static_cast<std::size_t>(frame_count));
+}
+
+ChannelRef Clip::channel_ref(int c) const {
+  // Joints are few and numbered in channel order: the last joint whose first channel is at
+  // or before c and that has channels owns it.
+  const auto& joints = skeleton.joints;
+  for (int j = static_cast<int>(joints.size()) - 1; j >= 0; --j) {
+    const Joint& joint = joints[j];
+    const int first = joint.channel_offset;
+    if (c >= first && c < first + static_cast<int>(joint.channels.size())) {
+      return {j, joint.channels[c - first]};
+    }
+  }
+  return {};
+}
+
+std::string Clip::channel_label(int c) const {
+  const ChannelRef ref = channel_ref(c);
+  return fmt::format("{}.{}", skeleton.joints[ref.joint].name, channel_name(ref.type));
+}
+
+void finalize_skeleton(Skeleton& skeleton) {
+  int offset = 0;
+  for (Joint& joint : skeleton.joints) {
+    joint.channel_offset = offset;
+    offset += static_cast<int>(joint.channels.size());
+    int next = 0;
+    for (ChannelType type : joint.channels) {
+      if (kind_of(type) == ChannelKind::rotation && next < 3) {
+        joint.rotation_order[next++] = static_cast<std::uint8_t>(axis_of(type));
+      }
+    }
+  }
+}
+
+Status validate_clip(const Clip& clip) {
+  const auto& joints = clip.skeleton.joints;
+  if (joints.empty()) return Error{"the skeleton has no joints"};
+  std::set<std::string> names;
+  std::vector<int> children(joints.size(), 0);
+  int expected_offset = 0;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const Joint& joint = joints[j];
+    const int parent = joint.parent;
+    if (j == 0 && parent != -1) return Error{"joint 0 must be the root (parent -1)"};
+    if (j > 0 && (parent < 0 || parent >= static_cast<int>(j))) {
+      return Error{fmt::format("joint {} ('{}') has parent {}, which is not an earlier joint", j,
+                               joint.name, parent)};
+    }
+    if (parent >= 0) ++children[parent];
+    if (joint.name.empty()) return Error{fmt::format("joint {} has no name", j)};
+    if (!joint.end_site && !names.insert(joint.name).second) {
+      return Error{fmt::format("joint name '{}' is used twice", joint.name)};
+    }
+    for (double v : joint.offset) {
+      if (!std::isfinite(v)) return Error{fmt::format("joint '{}' has a non-finite offset", joint.name)};
+    }
+    const std::size_t n = joint.channels.size();
+    if (n != 0 && n != 3 && n != 6) {
+      return Error{fmt::format("joint '{}' has {} channels; expected 0, 3 or 6", joint.name, n)};
+    }
+    if (joint.end_site && n != 0) {
+      return Error{fmt::format("end site '{}' has channels", joint.name)};
+    }
+    std::set<ChannelType> seen;
+    std::vector<std::uint8_t> rotation_axes;
+    for (ChannelType type : joint.channels) {
+      if (!seen.insert(type).second) {
+        return Error{fmt::format("joint '{}' lists {} twice", joint.name, channel_name(type))};
+      }
+      if (kind_of(type) == ChannelKind::rotation) {
+        rotation_axes.push_back(static_cast<std::uint8_t>(axis_of(type)));
+      }
+    }
+    if (!rotation_axes.empty()) {
+      if (rotation_axes.size() != 3) {
+        return Error{fmt::format("joint '{}' has {} rotation channels; expected 3", joint.name,
+                                 rotation_axes.size())};
+      }
+      if (!std::equal(rotation_axes.begin(), rotation_axes.end(), joint.rotation_order.begin())) {
+        return Error{fmt::format("joint '{}': rotation_order does not match its channels", joint.name)};
+      }
+    }
+    if (joint.channel_offset != expected_offset) {
+      return Error{fmt::format("joint '{}' has channel_offset {}, expected {}", joint.name,
+                               joint.channel_offset, expected_offset)};
+    }
+    expected_offset += static_cast<int>(n);
+  }
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (joints[j].end_site && children[j] != 0) {
+      return Error{fmt::format("end site '{}' has children", joints[j].name)};
+    }
+  }
+  if (!(clip.frame_time > 0.0) || !std::isfinite(clip.frame_time)) {
+    return Error{fmt::format("frame time {} is not a positive finite number", clip.frame_time)};
+  }
+  if (clip.frame_count < 1) return Error{"the clip has no frames"};
+  const std::size_t expected = static_cast<std::size_t>(expected_offset) * clip.frame_count;
+  if (clip.samples.size() != expected) {
+    return Error{fmt::format("{} samples for {} channels x {} frames", clip.samples.size(),
+                             expected_offset, clip.frame_count)};
+  }
+  for (std::size_t i = 0; i < clip.samples.size(); ++i) {
+    if (!std::isfinite(clip.samples[i])) {
+      const int c = static_cast<int>(i / clip.frame_count);
+      return Error{fmt::format("sample of {} at frame {} is not finite", clip.channel_label(c),
+                               i % clip.frame_count)};
+    }
+  }
+  return {};
+}
+
+}  // namespace keyfit

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and real-file tests: one binary, every *_test.cpp in this folder.
+file(GLOB KEYFIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(keyfit_tests ${KEYFIT_TEST_SOURCES} test_support.cpp)
+target_include_directories(keyfit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(keyfit_tests PRIVATE keyfit_core GTest::gtest_main nlohmann_json::nlohmann_json
+                                           keyfit_warnings)
+target_compile_definitions(keyfit_tests PRIVATE
+  KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}"
+  KEYFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  KEYFIT_PROGRAM="$<TARGET_FILE:keyfit>")
+add_dependencies(keyfit_tests keyfit)
+gtest_discover_tests(keyfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

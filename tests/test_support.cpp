@@ -1,0 +1,101 @@
+#include "test_support.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace keyfit::testing {
+
+std::filesystem::path mocap_dir(std::string_view sub) {
+  std::filesystem::path dir = std::filesystem::path(KEYFIT_MOCAP_DIR) / sub;
+  std::error_code ec;
+  return std::filesystem::is_directory(dir, ec) ? dir : std::filesystem::path();
+}
+
+std::vector<std::filesystem::path> mocap_files(std::string_view sub, std::string_view extension) {
+  std::vector<std::filesystem::path> files;
+  const std::filesystem::path dir = mocap_dir(sub);
+  if (dir.empty()) return files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == extension) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+namespace {
+
+std::filesystem::path process_scratch_root() {
+  static const std::filesystem::path root = [] {
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "keyfit-tests-XXXXXX").string();
+    const char* made = ::mkdtemp(pattern.data());
+    std::filesystem::path dir = made ? std::filesystem::path(made) : std::filesystem::path();
+    static struct Remover {
+      std::filesystem::path dir;
+      ~Remover() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+      }
+    } remover{dir};
+    return dir;
+  }();
+  return root;
+}
+
+}  // namespace
+
+std::filesystem::path scratch_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
+  std::replace(name.begin(), name.end(), '/', '_');
+  std::filesystem::path dir = process_scratch_root() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  return contents.str();
+}
+
+void write_file(const std::filesystem::path& path, std::string_view contents) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+}
+
+RunResult run_keyfit(const std::vector<std::string>& arguments) {
+  const std::filesystem::path dir = process_scratch_root() / "run-output";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path out_path = dir / "stdout.txt";
+  const std::filesystem::path err_path = dir / "stderr.txt";
+  RunResult result;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    FILE* out = std::freopen(out_path.c_str(), "w", stdout);
+    FILE* err = std::freopen(err_path.c_str(), "w", stderr);
+    if (!out || !err) ::_exit(127);
+    std::vector<char*> argv;
+    std::string program = KEYFIT_PROGRAM;
+    argv.push_back(program.data());
+    std::vector<std::string> copies = arguments;
+    for (std::string& argument : copies) argv.push_back(argument.data());
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = read_file(out_path);
+  result.err = read_file(err_path);
+  return result;
+}
+
+}  // namespace keyfit::testing

@@ -1,0 +1,43 @@
+// Shared helpers for the tests: where the real captures are, a scratch folder per test, and
+// running the keyfit program as a user would.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace keyfit::testing {
+
+// ../shared/mocap/<sub>, or an empty path when it is absent.
+std::filesystem::path mocap_dir(std::string_view sub);
+// Files in ../shared/mocap/<sub> ending in `extension` (".bvh"), sorted by name.
+std::vector<std::filesystem::path> mocap_files(std::string_view sub, std::string_view extension);
+
+// A fresh, empty folder for the current test, removed when the process ends.
+std::filesystem::path scratch_dir();
+
+std::string read_file(const std::filesystem::path& path);
+void write_file(const std::filesystem::path& path, std::string_view contents);
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+// Runs build/keyfit with the arguments (each passed as one word, no shell expansion).
+RunResult run_keyfit(const std::vector<std::string>& arguments);
+
+}  // namespace keyfit::testing
+
+// Skips the current test, saying why, when ../shared/mocap/<sub> is not there.
+#define KEYFIT_REQUIRE_MOCAP(sub)                                                       \
+  do {                                                                                  \
+    if (::keyfit::testing::mocap_dir(sub).empty()) {                                    \
+      GTEST_SKIP() << "../shared/mocap/" << (sub)                                       \
+                   << " is absent: real-file tests need the shared captures beside the " \
+                      "repository";                                                     \
+    }                                                                                   \
+  } while (false)
