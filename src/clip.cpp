@@ -1,10 +1,10 @@
 #include "keyfit/clip.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
-
-#include <fmt/format.h>
 
 namespace keyfit {
 
@@ -12,16 +12,24 @@ ChannelKind kind_of(ChannelType type) {
   return static_cast<int>(type) < 3 ? ChannelKind::translation : ChannelKind::rotation;
 }
 
-int axis_of(ChannelType type) { return static_cast<int>(type) % 3; }
+int axis_of(ChannelType type) {
+  return static_cast<int>(type) % 3;
+}
 
 std::string_view channel_name(ChannelType type) {
   switch (type) {
-    case ChannelType::x_position: return "Xposition";
-    case ChannelType::y_position: return "Yposition";
-    case ChannelType::z_position: return "Zposition";
-    case ChannelType::x_rotation: return "Xrotation";
-    case ChannelType::y_rotation: return "Yrotation";
-    case ChannelType::z_rotation: return "Zrotation";
+    case ChannelType::x_position:
+      return "Xposition";
+    case ChannelType::y_position:
+      return "Yposition";
+    case ChannelType::z_position:
+      return "Zposition";
+    case ChannelType::x_rotation:
+      return "Xrotation";
+    case ChannelType::y_rotation:
+      return "Yrotation";
+    case ChannelType::z_rotation:
+      return "Zrotation";
   }
   return "?";
 }
@@ -99,7 +107,8 @@ Status validate_clip(const Clip& clip) {
       return Error{fmt::format("joint name '{}' is used twice", joint.name)};
     }
     for (double v : joint.offset) {
-      if (!std::isfinite(v)) return Error{fmt::format("joint '{}' has a non-finite offset", joint.name)};
+      if (!std::isfinite(v))
+        return Error{fmt::format("joint '{}' has a non-finite offset", joint.name)};
     }
     const std::size_t n = joint.channels.size();
     if (n != 0 && n != 3 && n != 6) {
@@ -124,7 +133,8 @@ Status validate_clip(const Clip& clip) {
                                  rotation_axes.size())};
       }
       if (!std::equal(rotation_axes.begin(), rotation_axes.end(), joint.rotation_order.begin())) {
-        return Error{fmt::format("joint '{}': rotation_order does not match its channels", joint.name)};
+        return Error{
+            fmt::format("joint '{}': rotation_order does not match its channels", joint.name)};
       }
     }
     if (joint.channel_offset != expected_offset) {

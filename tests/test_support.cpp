@@ -30,8 +30,7 @@ namespace {
 
 std::filesystem::path process_scratch_root() {
   static const std::filesystem::path root = [] {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "keyfit-tests-XXXXXX").string();
+    std::string pattern = (std::filesystem::temp_directory_path() / "keyfit-tests-XXXXXX").string();
     const char* made = ::mkdtemp(pattern.data());
     std::filesystem::path dir = made ? std::filesystem::path(made) : std::filesystem::path();
     static struct Remover {

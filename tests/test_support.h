@@ -2,12 +2,12 @@
 // running the keyfit program as a user would.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace keyfit::testing {
 
@@ -33,11 +33,11 @@ RunResult run_keyfit(const std::vector<std::string>& arguments);
 }  // namespace keyfit::testing
 
 // Skips the current test, saying why, when ../shared/mocap/<sub> is not there.
-#define KEYFIT_REQUIRE_MOCAP(sub)                                                       \
-  do {                                                                                  \
-    if (::keyfit::testing::mocap_dir(sub).empty()) {                                    \
-      GTEST_SKIP() << "../shared/mocap/" << (sub)                                       \
+#define KEYFIT_REQUIRE_MOCAP(sub)                                                        \
+  do {                                                                                   \
+    if (::keyfit::testing::mocap_dir(sub).empty()) {                                     \
+      GTEST_SKIP() << "../shared/mocap/" << (sub)                                        \
                    << " is absent: real-file tests need the shared captures beside the " \
-                      "repository";                                                     \
-    }                                                                                   \
+                      "repository";                                                      \
+    }                                                                                    \
   } while (false)

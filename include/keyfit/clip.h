@@ -49,10 +49,10 @@ std::string_view kind_name(ChannelKind kind);  // "translation" or "rotation"
 using RotationOrder = std::array<std::uint8_t, 3>;
 
 struct Joint {
-  std::string name;                   // the file's name; end sites get "<parent>_End"
-  int parent = -1;                    // index into Skeleton::joints, -1 for the root
-  std::array<double, 3> offset{};     // from the parent, in file length units
-  std::vector<ChannelType> channels;  // in file order
+  std::string name;                       // the file's name; end sites get "<parent>_End"
+  int parent = -1;                        // index into Skeleton::joints, -1 for the root
+  std::array<double, 3> offset{};         // from the parent, in file length units
+  std::vector<ChannelType> channels;      // in file order
   RotationOrder rotation_order{2, 0, 1};  // meaningful only when the joint rotates
   bool end_site = false;
   int channel_offset = 0;  // index of this joint's first channel in the clip

@@ -1,5 +1,8 @@
 #include "keyfit/io/file.h"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -7,9 +10,6 @@
 #include <random>
 #include <sstream>
 #include <system_error>
-
-#include <fmt/format.h>
-#include <unistd.h>
 
 namespace keyfit {
 
@@ -35,7 +35,8 @@ Status write_file_atomically(const std::filesystem::path& path, const std::strin
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) {
-      return Error{fmt::format("{}: cannot create output: {}", path.string(), std::strerror(errno))};
+      return Error{
+          fmt::format("{}: cannot create output: {}", path.string(), std::strerror(errno))};
     }
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();

@@ -1,0 +1,39 @@
+// One definition of fitting error, shared by the fitters' reports, the checker and the tests:
+// the difference at every original frame, rotations taken modulo 360 degrees.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "keyfit/clip.h"
+#include "keyfit/keyed_clip.h"
+
+namespace keyfit {
+
+struct ChannelError {
+  double max = 0.0;   // largest absolute difference, in the channel's unit
+  double rms = 0.0;   // root mean square difference
+  int max_frame = 0;  // a frame where the largest difference occurs
+};
+
+ChannelError channel_error(std::span<const double> data, std::span<const double> fitted,
+                           ChannelKind kind);
+
+struct KindError {
+  int channels = 0;
+  double max = 0.0;  // over all channels of the kind and all frames
+  double rms = 0.0;  // over all channels of the kind and all frames
+};
+
+struct ClipError {
+  std::vector<ChannelError> channels;
+  KindError translation;
+  KindError rotation;
+};
+
+// `fitted` must have the layout of `data` (same skeleton and frame count).
+ClipError clip_error(const Clip& data, const Clip& fitted);
+// The keyed curves sampled at every frame of `data` and compared with it.
+ClipError keyed_error(const Clip& data, const KeyedClip& keyed);
+
+}  // namespace keyfit

@@ -1,0 +1,50 @@
+#include "keyfit/metrics.h"
+
+#include <cmath>
+
+#include "keyfit/rotation.h"
+
+namespace keyfit {
+
+ChannelError channel_error(std::span<const double> data, std::span<const double> fitted,
+                           ChannelKind kind) {
+  ChannelError error;
+  double sum = 0;
+  for (std::size_t f = 0; f < data.size() && f < fitted.size(); ++f) {
+    const double d =
+        kind == ChannelKind::rotation ? angle_difference(fitted[f], data[f]) : fitted[f] - data[f];
+    sum += d * d;
+    if (std::abs(d) > error.max) {
+      error.max = std::abs(d);
+      error.max_frame = static_cast<int>(f);
+    }
+  }
+  error.rms = data.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(data.size()));
+  return error;
+}
+
+ClipError clip_error(const Clip& data, const Clip& fitted) {
+  ClipError result;
+  double sums[2] = {0, 0};
+  long long counts[2] = {0, 0};
+  for (int c = 0; c < data.channel_count(); ++c) {
+    const ChannelKind kind = data.channel_kind(c);
+    const ChannelError error = channel_error(data.channel(c), fitted.channel(c), kind);
+    result.channels.push_back(error);
+    KindError& total = kind == ChannelKind::translation ? result.translation : result.rotation;
+    const int k = kind == ChannelKind::translation ? 0 : 1;
+    ++total.channels;
+    total.max = std::max(total.max, error.max);
+    sums[k] += error.rms * error.rms * data.frame_count;
+    counts[k] += data.frame_count;
+  }
+  if (counts[0]) result.translation.rms = std::sqrt(sums[0] / static_cast<double>(counts[0]));
+  if (counts[1]) result.rotation.rms = std::sqrt(sums[1] / static_cast<double>(counts[1]));
+  return result;
+}
+
+ClipError keyed_error(const Clip& data, const KeyedClip& keyed) {
+  return clip_error(data, sample_keyed_clip(keyed));
+}
+
+}  // namespace keyfit

@@ -1,0 +1,38 @@
+#include "cli.h"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+
+namespace keyfit::cli {
+
+int report_failure(const Error& error) {
+  fmt::print(stderr, "keyfit: error: {}\n", error.message);
+  return kExitFailure;
+}
+
+int report_usage_error(std::string_view message, std::string_view command) {
+  fmt::print(stderr, "keyfit: error: {}\n", message);
+  if (command.empty()) {
+    fmt::print(stderr, "Run 'keyfit --help' for usage.\n");
+  } else {
+    fmt::print(stderr, "Run 'keyfit {} --help' for usage.\n", command);
+  }
+  return kExitUsage;
+}
+
+std::string output_overwrites_input(const std::filesystem::path& input,
+                                    const std::filesystem::path& output) {
+  std::error_code ec;
+  const bool same_file =
+      std::filesystem::exists(output, ec) && std::filesystem::equivalent(input, output, ec) && !ec;
+  const bool same_path =
+      std::filesystem::weakly_canonical(input, ec) == std::filesystem::weakly_canonical(output, ec);
+  if (same_file || same_path) {
+    return fmt::format("output {} is the input file; keyfit never overwrites its input",
+                       output.string());
+  }
+  return {};
+}
+
+}  // namespace keyfit::cli

@@ -1,0 +1,55 @@
+// keyfit convert IN OUT: a dense copy between formats.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli.h"
+#include "keyfit/io/formats.h"
+
+namespace keyfit::cli {
+namespace {
+
+struct ConvertOptions {
+  std::string input;
+  std::string output;
+};
+
+int run_convert(const ConvertOptions& options) {
+  if (!clip_format_of(options.input)) {
+    return report_usage_error(
+        fmt::format("unknown input format '{}'; expected .bvh",
+                    std::filesystem::path(options.input).extension().string()),
+        "convert");
+  }
+  if (!clip_format_of(options.output)) {
+    return report_usage_error(
+        fmt::format("unknown output format '{}'; expected .bvh",
+                    std::filesystem::path(options.output).extension().string()),
+        "convert");
+  }
+  if (std::string refusal = output_overwrites_input(options.input, options.output);
+      !refusal.empty()) {
+    return report_usage_error(refusal, "convert");
+  }
+  Result<Clip> clip = read_clip(options.input);
+  if (!clip) return report_failure(clip.error());
+  if (Status written = write_clip(*clip, options.output); !written) {
+    return report_failure(written.error());
+  }
+  fmt::print("wrote {} ({} frames, {} channels)\n", options.output, clip->frame_count,
+             clip->channel_count());
+  return kExitSuccess;
+}
+
+}  // namespace
+
+Command add_convert_command(CLI::App& app) {
+  auto options = std::make_shared<ConvertOptions>();
+  CLI::App* command = app.add_subcommand(
+      "convert", "Copy a capture to another file, every frame kept; formats by extension.");
+  command->add_option("IN", options->input, "Input capture file (.bvh)")->required();
+  command->add_option("OUT", options->output, "Output file (.bvh); never the input")->required();
+  return {command, [options] { return run_convert(*options); }};
+}
+
+}  // namespace keyfit::cli

@@ -1,0 +1,103 @@
+// keyfit info FILE: what a capture file holds.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli.h"
+#include "keyfit/io/formats.h"
+
+namespace keyfit::cli {
+namespace {
+
+struct InfoOptions {
+  std::string input;
+  bool json = false;
+};
+
+struct ChannelSummary {
+  std::string label;
+  ChannelKind kind;
+  double min;
+  double max;
+};
+
+int run_info(const InfoOptions& options) {
+  Result<Clip> clip = read_clip(options.input);
+  if (!clip) return report_failure(clip.error());
+
+  const auto format = clip_format_of(options.input);
+  const Skeleton& skeleton = clip->skeleton;
+  const int end_sites =
+      static_cast<int>(std::count_if(skeleton.joints.begin(), skeleton.joints.end(),
+                                     [](const Joint& joint) { return joint.end_site; }));
+  const int joints = static_cast<int>(skeleton.joints.size()) - end_sites;
+  const double fps = 1.0 / clip->frame_time;
+  const double duration = clip->frame_time * clip->frame_count;
+
+  std::vector<ChannelSummary> channels;
+  int translations = 0;
+  for (int c = 0; c < clip->channel_count(); ++c) {
+    const auto values = clip->channel(c);
+    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+    channels.push_back({clip->channel_label(c), clip->channel_kind(c), *lo, *hi});
+    if (clip->channel_kind(c) == ChannelKind::translation) ++translations;
+  }
+  const int rotations = static_cast<int>(channels.size()) - translations;
+
+  if (options.json) {
+    nlohmann::ordered_json out;
+    out["file"] = options.input;
+    out["format"] = format_name(*format);
+    out["frames"] = clip->frame_count;
+    out["frame_time"] = clip->frame_time;
+    out["frame_rate"] = fps;
+    out["duration"] = duration;
+    out["joints"] = joints;
+    out["end_sites"] = end_sites;
+    auto& list = out["channels"] = nlohmann::ordered_json::array();
+    for (const ChannelSummary& channel : channels) {
+      list.push_back({{"channel", channel.label},
+                      {"kind", kind_name(channel.kind)},
+                      {"min", channel.min},
+                      {"max", channel.max}});
+    }
+    fmt::print("{}\n", out.dump(2));
+    return kExitSuccess;
+  }
+
+  fmt::print("file:       {}\n", options.input);
+  fmt::print("format:     {}\n", format_name(*format));
+  fmt::print("frames:     {}\n", clip->frame_count);
+  fmt::print("frame rate: {:.6g} fps (frame time {:.9g} s)\n", fps, clip->frame_time);
+  fmt::print("duration:   {:.3f} s\n", duration);
+  fmt::print("joints:     {} (+{} end sites)\n", joints, end_sites);
+  fmt::print(
+      "channels:   {} ({} translation, {} rotation; translations in file units, "
+      "rotations in degrees)\n\n",
+      channels.size(), translations, rotations);
+  std::size_t width = 7;
+  for (const ChannelSummary& channel : channels) width = std::max(width, channel.label.size());
+  fmt::print("{:<{}}  {:<11}  {:>12}  {:>12}\n", "channel", width, "kind", "min", "max");
+  for (const ChannelSummary& channel : channels) {
+    fmt::print("{:<{}}  {:<11}  {:>12.6g}  {:>12.6g}\n", channel.label, width,
+               kind_name(channel.kind), channel.min, channel.max);
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+
+Command add_info_command(CLI::App& app) {
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* command =
+      app.add_subcommand("info",
+                         "Print a capture file's format, frames, frame rate, duration, joints and "
+                         "channels with their kinds and value ranges.");
+  command->add_option("FILE", options->input, "Capture file to describe (.bvh)")->required();
+  command->add_flag("--json", options->json, "Print the same facts as JSON");
+  return {command, [options] { return run_info(*options); }};
+}
+
+}  // namespace keyfit::cli
