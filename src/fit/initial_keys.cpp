@@ -14,27 +14,49 @@ double rms(const std::vector<double>& values) {
   return values.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(values.size()));
 }
 
-// Appends the frames where `derivative` changes sign by crossing the band [-band, band]: the
-// frame of smallest magnitude between the last sample beyond the band on one side and the
-// first beyond it on the other.
-void add_sign_changes(const std::vector<double>& derivative, double band, std::vector<int>& keys) {
+// Appends the frames where `derivative` is zero. Zero is a band [-band, band] around it, the
+// derivative's noise: a crossing from one side of the band to the other gives a key at the
+// frame of smallest magnitude in between; a stay of `min_run` frames or more inside the
+// band is a span where the derivative is zero throughout, keyed at both of its ends.
+void add_zeros(const std::vector<double>& derivative, double band, int min_run,
+               std::vector<int>& keys) {
+  const int n = static_cast<int>(derivative.size());
   int last_sign = 0;
   int last_outside = -1;
-  for (int i = 0; i < static_cast<int>(derivative.size()); ++i) {
-    const double d = derivative[i];
-    const int sign = d > band ? 1 : (d < -band ? -1 : 0);
+  for (int i = 0; i <= n; ++i) {
+    const double d = i < n ? derivative[i] : 0.0;
+    const int sign = i == n ? 2 : (d > band ? 1 : (d < -band ? -1 : 0));
     if (sign == 0) continue;
-    if (last_sign != 0 && sign != last_sign) {
-      int best = last_outside + 1;
-      for (int j = last_outside + 1; j < i; ++j) {
+    const int run_first = last_outside + 1;  // the frames inside the band: [run_first, i)
+    if (i - run_first >= min_run) {
+      if (run_first > 0) keys.push_back(run_first);
+      if (i < n) keys.push_back(i - 1);
+    } else if (last_sign != 0 && sign != 2 && sign != last_sign) {
+      int best = last_outside;
+      for (int j = last_outside; j <= i; ++j) {
         if (std::abs(derivative[j]) < std::abs(derivative[best])) best = j;
       }
-      // Adjacent samples of opposite sign: the zero lies between; take the smaller one.
-      if (best >= i) best = std::abs(derivative[last_outside]) < std::abs(d) ? last_outside : i;
       keys.push_back(best);
     }
     last_sign = sign;
     last_outside = i;
+  }
+}
+
+// Appends a key on each side of every isolated jump.
+void add_jumps(std::span<const double> values, double ratio, double jitter,
+               std::vector<int>& keys) {
+  const int n = static_cast<int>(values.size());
+  auto step = [&](int i) {  // difference between frames i and i + 1
+    return i >= 0 && i + 1 < n ? std::abs(values[i + 1] - values[i]) : 0.0;
+  };
+  for (int i = 0; i + 1 < n; ++i) {
+    const double neighbours = std::max({step(i - 2), step(i - 1), step(i + 1), step(i + 2)});
+    const double jump = step(i);
+    if (jump > ratio * neighbours && jump > 20 * jitter && jump > 0) {
+      keys.push_back(i);
+      keys.push_back(i + 1);
+    }
   }
 }
 
@@ -67,8 +89,11 @@ InitialKeys find_initial_keys(std::span<const double> values, const InitialKeyOp
   std::vector<int>& keys = result.frames;
   keys.push_back(0);
   keys.push_back(n - 1);
-  add_sign_changes(result.slope, options.hysteresis * output_noise(first, result.jitter), keys);
-  add_sign_changes(curvature, options.hysteresis * output_noise(second, result.jitter), keys);
+  // A zero that lasts longer than the smoothing blurs is a span of its own.
+  const int min_run = std::max(4, static_cast<int>(std::ceil(4 * scale)));
+  add_zeros(result.slope, options.hysteresis * output_noise(first, result.jitter), min_run, keys);
+  add_zeros(curvature, options.hysteresis * output_noise(second, result.jitter), min_run, keys);
+  if (options.jump_ratio > 0) add_jumps(values, options.jump_ratio, result.jitter, keys);
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   return result;

@@ -185,8 +185,23 @@ double paper_total_error(std::span<const double> values, std::span<const Key> ke
   return total;
 }
 
+namespace {
+
+bool same_key(const Key& a, const Key& b) {
+  return a.frame == b.frame && a.value == b.value && a.in.frame == b.in.frame &&
+         a.in.value == b.in.value && a.out.frame == b.out.frame && a.out.value == b.out.value;
+}
+
+bool same_steps(const PaperSteps& a, const PaperSteps& b) {
+  return a.frame == b.frame && a.value == b.value && a.tangent_frame == b.tangent_frame &&
+         a.tangent_value == b.tangent_value;
+}
+
+}  // namespace
+
 PaperSearch paper_search(std::span<const double> values, std::span<const Key> keys,
-                         const PaperSteps& steps, const PaperOptions& options) {
+                         const PaperSteps& steps, const PaperOptions& options,
+                         PaperCostCache* cache) {
   const int key_count = static_cast<int>(keys.size());
   PaperSearch result;
   result.keys.assign(keys.begin(), keys.end());
@@ -198,13 +213,33 @@ PaperSearch paper_search(std::span<const double> values, std::span<const Key> ke
   std::vector<double> best(kPaperChoices, kInfinity);
   std::vector<double> next(kPaperChoices);
   std::vector<std::uint8_t> back(static_cast<std::size_t>(key_count) * kPaperChoices, 0);
-  std::vector<double> costs(kPaperChoices * kPaperChoices);
+  std::vector<double> scratch(kPaperChoices * kPaperChoices);
+  if (cache && cache->segments.size() != keys.size() - 1) {
+    cache->segments.assign(keys.size() - 1, {});
+  }
   for (int c = 0; c < kPaperChoices; ++c) {
     Key unused;
     if (paper_candidate(keys[0], c, steps, true, unused)) best[c] = 0.0;
   }
   for (int s = 0; s + 1 < key_count; ++s) {
-    paper_segment_costs(values, keys, s, steps, options.subdivision_tolerance, options.fast, costs);
+    std::vector<double>* table = &scratch;
+    if (cache) {
+      PaperCostCache::Entry& entry = cache->segments[s];
+      table = &entry.costs;
+      if (entry.costs.empty() || !same_key(entry.a, keys[s]) || !same_key(entry.b, keys[s + 1]) ||
+          !same_steps(entry.steps, steps)) {
+        entry.costs.resize(kPaperChoices * kPaperChoices);
+        entry.a = keys[s];
+        entry.b = keys[s + 1];
+        entry.steps = steps;
+        paper_segment_costs(values, keys, s, steps, options.subdivision_tolerance, options.fast,
+                            entry.costs);
+      }
+    } else {
+      paper_segment_costs(values, keys, s, steps, options.subdivision_tolerance, options.fast,
+                          scratch);
+    }
+    const std::vector<double>& costs = *table;
     for (int b = 0; b < kPaperChoices; ++b) {
       // Ties keep the unmoved choice, so an estimate that cannot improve stays as it is.
       int arg = kPaperKeepChoice;
@@ -277,10 +312,11 @@ PaperChannelFit fit_channel_paper(std::span<const double> values, const PaperOpt
   fit.smoothing_frames = start.initial.smoothing_frames;
   fit.keys = std::move(start.keys);
   PaperSteps steps = start.steps;
+  PaperCostCache cache;
   double error = paper_total_error(values, fit.keys, options.subdivision_tolerance);
   fit.total_error.push_back(error);
   while (fit.iterations < options.max_iterations && steps.frame >= options.accuracy && error > 0) {
-    PaperSearch search = paper_search(values, fit.keys, steps, options);
+    PaperSearch search = paper_search(values, fit.keys, steps, options, &cache);
     ++fit.iterations;
     // Measured again on its own: the estimate is kept only if it is no worse.
     const double searched = paper_total_error(values, search.keys, options.subdivision_tolerance);

@@ -18,6 +18,11 @@ struct InitialKeyOptions {
   // Width of the band, in noise deviations of the derivative, that a sign change must cross.
   // Default 3.
   double hysteresis = 3.0;
+  // A jump, where consecutive samples differ by more than this many times the largest
+  // difference within two frames around it (and far beyond the jitter), gets a key on each
+  // side, so that a curve need not smear a real discontinuity such as an Euler-angle flip
+  // over its neighbours. 0 disables. Default 4.
+  double jump_ratio = 4.0;
 };
 
 struct InitialKeys {

@@ -56,11 +56,11 @@ struct PaperOptions {
   // Stop after this many iterations at the latest. Default 40.
   int max_iterations = 40;
   // Halve the steps after an iteration that lowered the total error by less than this
-  // fraction. Default 0.01.
-  double refine_below = 0.01;
+  // fraction. Default 0.05.
+  double refine_below = 0.05;
   // The subdivision stops when a piece's frame part is linear to within this, in frames.
-  // Default 1e-4.
-  double subdivision_tolerance = 1e-4;
+  // Default 1e-3.
+  double subdivision_tolerance = 1e-3;
   // Use the quadratic-form evaluation of the 81 value choices (same optimum). Default true.
   bool fast = true;
   // Channels fitted at once; 0 = one per hardware thread. The result does not depend on it.
@@ -102,8 +102,19 @@ struct PaperSearch {
   std::vector<Key> keys;
   double total_error = 0.0;
 };
+// Segment cost tables of the last search, reused for segments whose keys and steps did not
+// change: later iterations at one step size mostly move a few keys.
+struct PaperCostCache {
+  struct Entry {
+    Key a, b;
+    PaperSteps steps;
+    std::vector<double> costs;
+  };
+  std::vector<Entry> segments;
+};
 PaperSearch paper_search(std::span<const double> values, std::span<const Key> keys,
-                         const PaperSteps& steps, const PaperOptions& options);
+                         const PaperSteps& steps, const PaperOptions& options,
+                         PaperCostCache* cache = nullptr);
 
 // The initial estimate (step 1) for one channel, and the steps derived from it.
 struct PaperStart {
