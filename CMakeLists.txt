@@ -28,6 +28,10 @@ target_compile_options(keyfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(KEYFIT_WERROR)
   target_compile_options(keyfit_warnings INTERFACE -Werror)
 endif()
+# GCC 12 reports false -Wrestrict positives inside std::string at -O2 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(keyfit_warnings INTERFACE -Wno-restrict)
+endif()
 if(KEYFIT_SANITIZE)
   add_compile_options(-fsanitize=${KEYFIT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${KEYFIT_SANITIZE})

@@ -68,23 +68,23 @@ InitialKeys find_initial_keys(std::span<const double> values, const InitialKeyOp
   result.jitter = estimate_jitter(values);
   if (n == 0) return result;
 
-  double scale = options.smoothing_frames;
-  if (!(scale > 0)) {
+  double scale = options.smoothing_frames.value_or(0.0);
+  if (!options.smoothing_frames) {
     static constexpr double kScales[] = {0, 1, 1.5, 2, 3, 4, 6, 8, 12, 16};
     for (double candidate : kScales) {
       scale = candidate;
       const Kernel derivative = derivative_kernel(gaussian_kernel(candidate));
       const double noise = output_noise(derivative, result.jitter);
-      if (noise <= 0.1 * rms(apply(derivative, values))) break;
+      if (noise <= 0.1 * rms(filter(derivative, values))) break;
     }
   }
   result.smoothing_frames = scale;
   const Kernel smoothing = gaussian_kernel(scale);
   const Kernel first = derivative_kernel(smoothing);
   const Kernel second = second_derivative_kernel(smoothing);
-  result.smoothed = apply(smoothing, values);
-  result.slope = apply(first, values);
-  const std::vector<double> curvature = apply(second, values);
+  result.smoothed = filter(smoothing, values);
+  result.slope = filter(first, values);
+  const std::vector<double> curvature = filter(second, values);
 
   std::vector<int>& keys = result.frames;
   keys.push_back(0);

@@ -56,7 +56,7 @@ Kernel second_derivative_kernel(const Kernel& smoothing) {
   return convolve(smoothing, {1.0, -2.0, 1.0});
 }
 
-std::vector<double> apply(const Kernel& kernel, std::span<const double> values) {
+std::vector<double> filter(const Kernel& kernel, std::span<const double> values) {
   const int n = static_cast<int>(values.size());
   std::vector<double> out(values.size(), 0.0);
   if (n == 0) return out;

@@ -137,11 +137,23 @@ Command add_reduce_command(CLI::App& app) {
   PaperOptions& paper = options->paper;
   auto* group = command->add_option_group("paper method (Önder et al. 2006)");
   group
-      ->add_option("--smoothing", paper.initial.smoothing_frames,
-                   "Gaussian deviation, in frames, of the derivative estimates that place the "
-                   "initial keys; 0 = automatic from the jitter level")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1000.0));
+      ->add_option_function<std::string>(
+          "--smoothing",
+          [&paper](const std::string& text) {
+            if (text != "auto") paper.initial.smoothing_frames = std::stod(text);
+          },
+          "Gaussian deviation, in frames, of the derivative estimates that place the initial "
+          "keys (0 = raw differences), or auto: chosen from the jitter level [auto]")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (text == "auto") return {};
+            double value = 0;
+            if (!CLI::detail::lexical_cast(text, value) || !(value >= 0 && value <= 1000)) {
+              return "expected auto or a number of frames from 0 to 1000, got " + text;
+            }
+            return {};
+          },
+          "auto|FRAMES"));
   group
       ->add_option("--hysteresis", paper.initial.hysteresis,
                    "Noise deviations a derivative must swing through to count as a sign change")

@@ -5,16 +5,18 @@
 // estimated jitter): a real extremum or inflection swings well past that band, jitter does not.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <vector>
 
 namespace keyfit {
 
 struct InitialKeyOptions {
-  // Deviation of the Gaussian the derivatives are estimated on, in frames. 0 picks the
-  // smallest scale of 0, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 frames at which the derivative's
-  // noise deviation is at most 10% of its RMS. Default 0 (automatic).
-  double smoothing_frames = 0.0;
+  // Deviation of the Gaussian the derivatives are estimated on, in frames; 0 takes raw
+  // differences. Unset picks the smallest scale of 0, 1, 1.5, 2, 3, 4, 6, 8, 12, 16 frames at
+  // which the derivative's noise deviation is at most 10% of its RMS. Default unset
+  // (automatic).
+  std::optional<double> smoothing_frames;
   // Width of the band, in noise deviations of the derivative, that a sign change must cross.
   // Default 3.
   double hysteresis = 3.0;

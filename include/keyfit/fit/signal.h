@@ -29,7 +29,7 @@ Kernel second_derivative_kernel(const Kernel& smoothing);
 // Applies the kernel. Beyond either end the signal is continued by point reflection about
 // the end sample (x[-k] = 2 x[0] - x[k]), which keeps the end slope instead of forcing it
 // flat.
-std::vector<double> apply(const Kernel& kernel, std::span<const double> values);
+std::vector<double> filter(const Kernel& kernel, std::span<const double> values);
 
 // The deviation of the filter's output for white input noise of deviation `noise`.
 double output_noise(const Kernel& kernel, double noise);
