@@ -43,23 +43,6 @@ void add_zeros(const std::vector<double>& derivative, double band, int min_run,
   }
 }
 
-// Appends a key on each side of every isolated jump.
-void add_jumps(std::span<const double> values, double ratio, double jitter,
-               std::vector<int>& keys) {
-  const int n = static_cast<int>(values.size());
-  auto step = [&](int i) {  // difference between frames i and i + 1
-    return i >= 0 && i + 1 < n ? std::abs(values[i + 1] - values[i]) : 0.0;
-  };
-  for (int i = 0; i + 1 < n; ++i) {
-    const double neighbours = std::max({step(i - 2), step(i - 1), step(i + 1), step(i + 2)});
-    const double jump = step(i);
-    if (jump > ratio * neighbours && jump > 20 * jitter && jump > 0) {
-      keys.push_back(i);
-      keys.push_back(i + 1);
-    }
-  }
-}
-
 }  // namespace
 
 InitialKeys find_initial_keys(std::span<const double> values, const InitialKeyOptions& options) {
@@ -93,7 +76,12 @@ InitialKeys find_initial_keys(std::span<const double> values, const InitialKeyOp
   const int min_run = std::max(4, static_cast<int>(std::ceil(4 * scale)));
   add_zeros(result.slope, options.hysteresis * output_noise(first, result.jitter), min_run, keys);
   add_zeros(curvature, options.hysteresis * output_noise(second, result.jitter), min_run, keys);
-  if (options.jump_ratio > 0) add_jumps(values, options.jump_ratio, result.jitter, keys);
+  if (options.jump_ratio > 0) {
+    for (int jump : find_jumps(values, options.jump_ratio, result.jitter, 0.0)) {
+      keys.push_back(jump);
+      keys.push_back(jump + 1);
+    }
+  }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   return result;

@@ -75,6 +75,23 @@ std::vector<double> filter(const Kernel& kernel, std::span<const double> values)
   return out;
 }
 
+std::vector<int> find_jumps(std::span<const double> values, double ratio, double jitter,
+                            double min_jump) {
+  const int n = static_cast<int>(values.size());
+  auto step = [&](int i) {  // difference between frames i and i + 1
+    return i >= 0 && i + 1 < n ? std::abs(values[i + 1] - values[i]) : 0.0;
+  };
+  std::vector<int> jumps;
+  for (int i = 0; i + 1 < n; ++i) {
+    const double neighbours = std::max({step(i - 2), step(i - 1), step(i + 1), step(i + 2)});
+    const double jump = step(i);
+    if (jump > ratio * neighbours && jump > 20 * jitter && jump > min_jump && jump > 0) {
+      jumps.push_back(i);
+    }
+  }
+  return jumps;
+}
+
 double output_noise(const Kernel& kernel, double noise) {
   double sum = 0;
   for (double w : kernel.taps) sum += w * w;

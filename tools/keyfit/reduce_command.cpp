@@ -1,4 +1,5 @@
-// keyfit reduce IN -o OUT [-o OUT ...] --method paper: fit key frames to every channel.
+// keyfit reduce IN -o OUT [-o OUT ...] [--method default|paper]: fit key frames to every
+// channel.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include "cli.h"
 #include "keyfit/fit/paper.h"
+#include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/io/file.h"
 #include "keyfit/io/formats.h"
 #include "keyfit/io/keys_json.h"
@@ -22,8 +24,11 @@ enum class OutputKind { keys_json, clip };
 struct ReduceOptions {
   std::string input;
   std::vector<std::string> outputs;
-  std::string method = "paper";
+  std::string method = "default";
   PaperOptions paper;
+  ToleranceOptions tolerance;
+  std::string keys = "channel";
+  std::string curve = "weighted";
   bool direct_evaluation = false;
   bool quiet = false;
 };
@@ -38,35 +43,93 @@ Result<OutputKind> output_kind(const std::string& output) {
                            std::filesystem::path(output).extension().string(), output)};
 }
 
-void print_summary(const Clip& clip, const KeyedClip& keyed, const ClipError& error,
-                   const std::vector<PaperChannelFit>& fits, double seconds, bool quiet) {
+// What a method produced, in a form the summary and the writers share.
+struct Reduction {
+  KeyedClip keyed;
+  Clip target;                       // what the curves were fitted to and are measured against
+  std::vector<std::string> columns;  // extra per-channel columns
+  std::vector<std::vector<std::string>> cells;  // per channel, one per column
+  std::vector<std::string> notes;               // extra summary lines
+};
+
+Reduction run_paper(const Clip& clip, const ReduceOptions& options) {
+  PaperOptions paper = options.paper;
+  paper.fast = !options.direct_evaluation;
+  PaperClipFit fit = reduce_paper(clip, paper);
+  Reduction reduction{std::move(fit.keyed), clip, {"initial", "iter"}, {}, {}};
+  int initial = 0;
+  for (const PaperChannelFit& channel : fit.channels) {
+    reduction.cells.push_back(
+        {fmt::format("{}", channel.initial_keys), fmt::format("{}", channel.iterations)});
+    initial += channel.initial_keys;
+  }
+  const double samples = static_cast<double>(clip.channel_count()) * clip.frame_count;
+  reduction.notes.push_back(
+      fmt::format("initial keys:  {} ({:.2f}% of samples)", initial, 100.0 * initial / samples));
+  return reduction;
+}
+
+Result<Reduction> run_default(const Clip& clip, const ReduceOptions& options) {
+  ToleranceOptions settings = options.tolerance;
+  settings.keys = options.keys == "joint"  ? KeySharing::joint
+                  : options.keys == "pose" ? KeySharing::pose
+                                           : KeySharing::channel;
+  settings.curve = options.curve == "hermite" ? CurveModel::hermite : CurveModel::weighted;
+  settings.threads = options.paper.threads;
+  Result<ToleranceFit> fit = reduce_to_tolerance(clip, settings);
+  if (!fit) return fit.error();
+  Reduction reduction{
+      std::move(fit->keyed), std::move(fit->target), {"jitter", "tolerance"}, {}, {}};
+  int despiked = 0;
+  for (const ToleranceChannelReport& channel : fit->channels) {
+    reduction.cells.push_back(
+        {fmt::format("{:.4g}", channel.jitter), fmt::format("{:.4g}", channel.tolerance)});
+    despiked += channel.despiked;
+  }
+  if (settings.despike)
+    reduction.notes.push_back(fmt::format("despiked:      {} samples", despiked));
+  if (settings.joint_tolerance) {
+    reduction.notes.push_back(fmt::format("joint error:   max {:.5g} units (tolerance {:g})",
+                                          fit->max_joint_error, *settings.joint_tolerance));
+  }
+  return reduction;
+}
+
+void print_summary(const Reduction& reduction, const ClipError& error, double seconds, bool quiet) {
+  const Clip& clip = reduction.target;
+  const KeyedClip& keyed = reduction.keyed;
   const double samples = static_cast<double>(clip.channel_count()) * clip.frame_count;
   if (!quiet) {
     std::size_t width = 7;
     for (int c = 0; c < clip.channel_count(); ++c) {
       width = std::max(width, clip.channel_label(c).size());
     }
-    fmt::print("{:<{}}  {:>7}  {:>5}  {:>5}  {:>11}  {:>11}\n", "channel", width, "initial", "keys",
-               "iter", "rms", "max");
+    fmt::print("{:<{}}", "channel", width);
+    for (const std::string& column : reduction.columns) fmt::print("  {:>9}", column);
+    fmt::print("  {:>5}  {:>11}  {:>11}\n", "keys", "rms", "max");
     for (int c = 0; c < clip.channel_count(); ++c) {
-      fmt::print("{:<{}}  {:>7}  {:>5}  {:>5}  {:>11.5g}  {:>11.5g}\n", clip.channel_label(c),
-                 width, fits[c].initial_keys, keyed.channels[c].keys.size(), fits[c].iterations,
+      fmt::print("{:<{}}", clip.channel_label(c), width);
+      for (const std::string& cell : reduction.cells[c]) fmt::print("  {:>9}", cell);
+      fmt::print("  {:>5}  {:>11.5g}  {:>11.5g}\n", keyed.channels[c].keys.size(),
                  error.channels[c].rms, error.channels[c].max);
     }
     fmt::print("\n");
   }
-  int initial = 0;
-  for (const PaperChannelFit& fit : fits) initial += fit.initial_keys;
   const int keys = keyed.key_count();
   fmt::print("channels:      {} ({} frames, {} samples)\n", clip.channel_count(), clip.frame_count,
              samples);
-  fmt::print("initial keys:  {} ({:.2f}% of samples)\n", initial, 100.0 * initial / samples);
+  for (const std::string& note : reduction.notes) {
+    if (note.starts_with("initial")) fmt::print("{}\n", note);
+  }
   fmt::print("keys:          {} ({:.2f}% of samples)\n", keys, 100.0 * keys / samples);
   for (const auto& [name, kind, unit] : {std::tuple{"rotation", &error.rotation, "deg"},
                                          std::tuple{"translation", &error.translation, "units"}}) {
     if (kind->channels == 0) continue;
     fmt::print("{:<14} rms {:.5g} {}, max {:.5g} {} ({} channels)\n", std::string(name) + ":",
                kind->rms, unit, kind->max, unit, kind->channels);
+  }
+  for (const std::string& note : reduction.notes) {
+    if (!note.starts_with("initial")) fmt::print("{}\n", note);
   }
   fmt::print("time:          {:.3f} s\n", seconds);
 }
@@ -80,7 +143,10 @@ int run_reduce(ReduceOptions options) {
     if (std::string refusal = output_overwrites_input(options.input, output); !refusal.empty()) {
       return report_usage_error(refusal, "reduce");
     }
-    if (!seen.insert(std::filesystem::weakly_canonical(output).string()).second) {
+    // absolute() first: weakly_canonical leaves "k.json" relative but makes "./k.json" absolute.
+    const std::filesystem::path where =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(output));
+    if (!seen.insert(where.string()).second) {
       return report_usage_error(fmt::format("output {} is given twice", output), "reduce");
     }
     kinds.push_back(*kind);
@@ -96,25 +162,54 @@ int run_reduce(ReduceOptions options) {
   Clip clip = std::move(read.value());
   unwrap_rotations(clip);  // fitting always sees continuous angles
 
+  // Outputs that cannot be placed fail the run now, before the fit, and before any is written.
+  for (const std::string& output : options.outputs) {
+    const std::filesystem::path path(output);
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec)) {
+      return report_failure(Error{fmt::format("{}: cannot create output: folder {} does not exist",
+                                              output, folder.string())});
+    }
+    if (std::filesystem::is_directory(path, ec)) {
+      return report_failure(Error{fmt::format("{}: cannot create output: is a folder", output)});
+    }
+  }
+
   const auto start = std::chrono::steady_clock::now();
-  options.paper.fast = !options.direct_evaluation;
-  PaperClipFit fit = reduce_paper(clip, options.paper);
+  Reduction reduction;
+  if (options.method == "paper") {
+    reduction = run_paper(clip, options);
+  } else {
+    Result<Reduction> done = run_default(clip, options);
+    if (!done)
+      return report_failure(Error{fmt::format("{}: {}", options.input, done.error().message)});
+    reduction = std::move(done.value());
+  }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  fit.keyed.source = std::filesystem::path(options.input).filename().string();
+  reduction.keyed.source = std::filesystem::path(options.input).filename().string();
 
-  const Clip fitted = sample_keyed_clip(fit.keyed);
-  const ClipError error = clip_error(clip, fitted);
-  print_summary(clip, fit.keyed, error, fit.channels, seconds, options.quiet);
+  const Clip fitted = sample_keyed_clip(reduction.keyed);
+  const ClipError error = clip_error(reduction.target, fitted);
+  print_summary(reduction, error, seconds, options.quiet);
+  const KeyedClip& keyed = reduction.keyed;
 
   for (std::size_t i = 0; i < options.outputs.size(); ++i) {
     const std::string& output = options.outputs[i];
     const Status written = kinds[i] == OutputKind::keys_json
-                               ? write_file_atomically(output, keys_json::format(fit.keyed))
+                               ? write_file_atomically(output, keys_json::format(keyed))
                                : write_clip(fitted, output);
-    if (!written) return report_failure(written.error());
-    fmt::print("wrote {}\n", output);
+    if (!written) {
+      // A failed run leaves no outputs: remove the ones this run already wrote.
+      for (std::size_t done = 0; done < i; ++done) {
+        std::error_code ec;
+        std::filesystem::remove(options.outputs[done], ec);
+      }
+      return report_failure(written.error());
+    }
   }
+  for (const std::string& output : options.outputs) fmt::print("wrote {}\n", output);
   return kExitSuccess;
 }
 
@@ -131,9 +226,49 @@ Command add_reduce_command(CLI::App& app) {
                    "curves at every original frame; may be given more than once")
       ->required()
       ->allow_extra_args(false);
-  command->add_option("--method", options->method, "Fitting method")
+  command
+      ->add_option("--method", options->method,
+                   "Fitting method: default (a tolerance met with the fewest keys) or paper "
+                   "(Önder et al. 2006)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"paper"}));
+      ->check(CLI::IsMember({"default", "paper"}));
+  ToleranceOptions& tolerance = options->tolerance;
+  auto* fitting = command->add_option_group("default method");
+  auto positive = CLI::PositiveNumber;
+  fitting
+      ->add_option("--rotation-tolerance", tolerance.rotation_tolerance,
+                   "Largest difference allowed at every frame on rotation channels, in degrees "
+                   "[automatic: 3 x the channel's jitter, at least 0.05]")
+      ->check(positive);
+  fitting
+      ->add_option("--translation-tolerance", tolerance.translation_tolerance,
+                   "Largest difference allowed at every frame on translation channels, in "
+                   "length units [automatic: 3 x the channel's jitter, at least 0.01]")
+      ->check(positive);
+  fitting
+      ->add_option("--joint-tolerance", tolerance.joint_tolerance,
+                   "Largest world-space distance allowed between every joint's position from "
+                   "the curves and from the data, in length units")
+      ->check(positive);
+  fitting->add_option("--keys", options->keys, "Key times per channel, per joint or per pose")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"channel", "joint", "pose"}));
+  fitting
+      ->add_option("--curve", options->curve,
+                   "weighted: free time handles (Maya weighted tangents, Blender); hermite: time "
+                   "handles at a third of the key interval (glTF, Unity, Unreal)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"weighted", "hermite"}));
+  fitting
+      ->add_option("--lowpass", tolerance.lowpass_hz,
+                   "Zero-phase Butterworth low-pass before fitting, cutoff in Hz; tolerances are "
+                   "then measured against the filtered data")
+      ->check(positive);
+  fitting->add_option("--lowpass-order", tolerance.lowpass_order, "Order of the low-pass filter")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8));
+  fitting->add_flag("--despike", tolerance.despike,
+                    "Replace single-frame outliers (marker swaps) before fitting");
   PaperOptions& paper = options->paper;
   auto* group = command->add_option_group("paper method (Önder et al. 2006)");
   group

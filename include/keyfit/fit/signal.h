@@ -31,6 +31,13 @@ Kernel second_derivative_kernel(const Kernel& smoothing);
 // flat.
 std::vector<double> filter(const Kernel& kernel, std::span<const double> values);
 
+// Frames i where the signal jumps between i and i + 1: the difference is more than `ratio`
+// times the largest difference within two frames around it, more than `min_jump`, and far
+// beyond the jitter (20 deviations). Such an isolated jump is a discontinuity of the data,
+// an Euler-angle flip for instance, not motion.
+std::vector<int> find_jumps(std::span<const double> values, double ratio, double jitter,
+                            double min_jump);
+
 // The deviation of the filter's output for white input noise of deviation `noise`.
 double output_noise(const Kernel& kernel, double noise);
 

@@ -1,0 +1,202 @@
+#include "fit/hermite_lsq.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace keyfit::fit {
+
+void KeyLayout::set_uniform_handles() {
+  const int segments = std::max(0, key_count() - 1);
+  out_handle.resize(segments);
+  in_handle.resize(segments);
+  for (int k = 0; k < segments; ++k) {
+    out_handle[k] = in_handle[k] = frames[k + 1] - frames[k];
+  }
+  corner.resize(frames.size(), 0);
+}
+
+double segment_parameter(const KeyLayout& layout, int k, int f) {
+  const int a = layout.frames[k];
+  const int b = layout.frames[k + 1];
+  const double d = b - a;
+  if (layout.out_handle[k] == d && layout.in_handle[k] == d) return (f - a) / d;
+  const HermiteSegment segment{{static_cast<double>(a), 0.0},
+                               {static_cast<double>(b), 0.0},
+                               {layout.out_handle[k], 0.0},
+                               {layout.in_handle[k], 0.0}};
+  return solve_parameter(segment, f);
+}
+
+namespace {
+
+constexpr int kBand = 5;  // half-bandwidth: the unknowns of two neighbouring keys, minus one
+
+// A symmetric positive definite banded matrix and its Cholesky factor, in place.
+class BandedSystem {
+ public:
+  explicit BandedSystem(int n)
+      : n_(n), a_(static_cast<std::size_t>(n) * (kBand + 1), 0.0), b_(n, 0.0) {}
+
+  // A(i, j) for |i - j| <= kBand, stored by the smaller index.
+  double& at(int i, int j) {
+    if (i > j) std::swap(i, j);
+    return a_[static_cast<std::size_t>(i) * (kBand + 1) + (j - i)];
+  }
+  double& rhs(int i) { return b_[i]; }
+
+  // Solves in place; the solution replaces the right-hand side.
+  const std::vector<double>& solve() {
+    // L stored over A: l(i, j) for j in [i - kBand, i] kept at at(j, i).
+    for (int i = 0; i < n_; ++i) {
+      for (int j = std::max(0, i - kBand); j <= i; ++j) {
+        double sum = at(j, i);
+        for (int k = std::max(0, i - kBand); k < j; ++k) sum -= at(k, i) * at(k, j);
+        if (j == i) {
+          at(i, i) = std::sqrt(std::max(sum, 1e-300));
+        } else {
+          at(j, i) = sum / at(j, j);
+        }
+      }
+    }
+    for (int i = 0; i < n_; ++i) {  // L z = b
+      double sum = b_[i];
+      for (int k = std::max(0, i - kBand); k < i; ++k) sum -= at(k, i) * b_[k];
+      b_[i] = sum / at(i, i);
+    }
+    for (int i = n_ - 1; i >= 0; --i) {  // L' x = z
+      double sum = b_[i];
+      for (int k = i + 1; k <= std::min(n_ - 1, i + kBand); ++k) sum -= at(i, k) * b_[k];
+      b_[i] = sum / at(i, i);
+    }
+    return b_;
+  }
+
+ private:
+  int n_;
+  std::vector<double> a_;
+  std::vector<double> b_;
+};
+
+// The four coefficients of (v_k, s_out_k, v_k+1, s_in_k+1) at parameter u of segment k.
+std::array<double, 4> coefficients(const KeyLayout& layout, int k, double u) {
+  const auto h = hermite_basis(u);
+  return {h[0], h[2] * layout.out_handle[k], h[1], h[3] * layout.in_handle[k]};
+}
+
+}  // namespace
+
+void solve_values(std::span<const double> data, const KeyLayout& layout,
+                  std::span<const double> slope_prior, const FixedKeys& fixed, int first_key,
+                  int last_key, KeyValues& values) {
+  const int keys = layout.key_count();
+  values.value.resize(keys, 0.0);
+  values.slope_in.resize(keys, 0.0);
+  values.slope_out.resize(keys, 0.0);
+  if (keys == 0) return;
+  // Unknown indices per key: value, slope in, slope out (equal unless a corner); -1 if fixed.
+  std::vector<std::array<int, 3>> index(keys, {-1, -1, -1});
+  int n = 0;
+  for (int k = first_key; k <= last_key; ++k) {
+    if (!fixed.fixed.empty() && fixed.fixed[k]) continue;
+    index[k][0] = n++;
+    index[k][1] = n++;
+    index[k][2] = layout.corner[k] ? n++ : index[k][1];
+  }
+  if (n == 0) return;
+  BandedSystem system(n);
+
+  auto add_row = [&](const std::array<int, 4>& unknown, const std::array<double, 4>& c,
+                     double target) {
+    for (int p = 0; p < 4; ++p) {
+      if (unknown[p] < 0) continue;
+      system.rhs(unknown[p]) += c[p] * target;
+      for (int q = p; q < 4; ++q) {
+        if (unknown[q] >= 0) system.at(unknown[p], unknown[q]) += c[p] * c[q];
+      }
+    }
+  };
+  if (first_key == last_key) {  // a single key: its value is the frame's
+    const int f = layout.frames[first_key];
+    add_row({index[first_key][0], -1, -1, -1}, {1, 0, 0, 0}, data[f]);
+  }
+  for (int k = first_key; k < last_key; ++k) {
+    const int a = layout.frames[k];
+    const int b = layout.frames[k + 1];
+    const std::array<int, 4> unknown = {index[k][0], index[k][2], index[k + 1][0], index[k + 1][1]};
+    const std::array<double, 4> known = {values.value[k], values.slope_out[k], values.value[k + 1],
+                                         values.slope_in[k + 1]};
+    const int end = k + 1 == last_key ? b : b - 1;
+    for (int f = a; f <= end; ++f) {
+      const std::array<double, 4> c = coefficients(layout, k, segment_parameter(layout, k, f));
+      double target = data[f];
+      for (int p = 0; p < 4; ++p) {
+        if (unknown[p] < 0) target -= c[p] * known[p];
+      }
+      add_row(unknown, c, target);
+    }
+  }
+  // Slopes that no frame determines (a segment without inner frames) follow the data's slope;
+  // the weight is far below that of any frame, so elsewhere it changes nothing visible.
+  for (int k = first_key; k <= last_key; ++k) {
+    if (index[k][0] < 0) continue;
+    const int f = layout.frames[k];
+    const double prior = slope_prior.empty() ? 0.0 : slope_prior[f];
+    double handle = 1.0;
+    if (k > 0) handle = std::max(handle, layout.in_handle[k - 1]);
+    if (k + 1 < keys) handle = std::max(handle, layout.out_handle[k]);
+    const double weight = 1e-8 * handle * handle;
+    for (int s : {index[k][1], index[k][2]}) {
+      system.at(s, s) += weight;
+      system.rhs(s) += weight * prior;
+      if (!layout.corner[k]) break;
+    }
+    system.at(index[k][0], index[k][0]) += 1e-12;
+  }
+  const std::vector<double>& x = system.solve();
+  for (int k = first_key; k <= last_key; ++k) {
+    if (index[k][0] < 0) continue;
+    values.value[k] = x[index[k][0]];
+    values.slope_in[k] = x[index[k][1]];
+    values.slope_out[k] = x[index[k][2]];
+  }
+}
+
+void evaluate_layout(const KeyLayout& layout, const KeyValues& values, int first_key, int last_key,
+                     std::span<double> out) {
+  const int base = layout.frames[first_key];
+  if (first_key == last_key) {
+    out[0] = values.value[first_key];
+    return;
+  }
+  for (int k = first_key; k < last_key; ++k) {
+    const int a = layout.frames[k];
+    const int b = layout.frames[k + 1];
+    const int end = k + 1 == last_key ? b : b - 1;
+    for (int f = a; f <= end; ++f) {
+      const auto c = coefficients(layout, k, segment_parameter(layout, k, f));
+      out[f - base] = c[0] * values.value[k] + c[1] * values.slope_out[k] +
+                      c[2] * values.value[k + 1] + c[3] * values.slope_in[k + 1];
+    }
+  }
+}
+
+std::vector<Key> to_keys(const KeyLayout& layout, const KeyValues& values) {
+  const int keys = layout.key_count();
+  std::vector<Key> result(keys);
+  for (int k = 0; k < keys; ++k) {
+    Key& key = result[k];
+    key.frame = layout.frames[k];
+    key.value = values.value[k];
+    const double in_handle = k > 0 ? layout.in_handle[k - 1] : 0.0;
+    const double out_handle = k + 1 < keys ? layout.out_handle[k] : 0.0;
+    // The end keys' unused tangent mirrors the used one, so in and out stay on one line.
+    const double in_length = k > 0 ? in_handle : (keys > 1 ? out_handle : 1.0);
+    const double out_length = k + 1 < keys ? out_handle : in_length;
+    key.in = {in_length, values.slope_in[k] * in_length};
+    key.out = {out_length, values.slope_out[k] * out_length};
+  }
+  return result;
+}
+
+}  // namespace keyfit::fit

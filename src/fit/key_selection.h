@@ -1,0 +1,43 @@
+// Choosing key frames for a group of channels that share them (one channel, a joint's
+// channels, or a whole pose), so that every channel stays within its tolerance at every
+// frame with as few keys as possible.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "fit/hermite_lsq.h"
+
+namespace keyfit::fit {
+
+struct ChannelTarget {
+  std::span<const double> data;     // the samples to stay close to
+  double tolerance = 0.0;           // largest allowed difference, in the channel's unit
+  double jitter = 0.0;              // estimated noise deviation
+  std::vector<double> slope_prior;  // per frame, value per frame
+};
+
+struct SelectionOptions {
+  // Free time handles are refined after the keys are chosen (weighted curves).
+  bool weighted = true;
+  // The greedy pass accepts a segment whose free-ended fit stays within this share of the
+  // tolerance, leaving room for the coupling of neighbouring segments. Default 0.9.
+  double greedy_margin = 0.9;
+  // Still spans at least this long become holds: two keys of equal value and zero slope.
+  int min_hold_frames = 8;
+};
+
+struct GroupFit {
+  KeyLayout layout;
+  std::vector<KeyValues> values;    // per channel of the group
+  std::vector<unsigned char> hold;  // per key: ends a still span of every channel
+};
+
+GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
+                   const SelectionOptions& options);
+
+// The largest error over tolerance of the group at frames frames[first_key]..frames[last_key].
+double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit, int first_key,
+                   int last_key, int* worst_frame = nullptr);
+
+}  // namespace keyfit::fit

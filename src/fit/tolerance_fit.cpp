@@ -1,0 +1,259 @@
+#include "keyfit/fit/tolerance_fit.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "fit/key_selection.h"
+#include "keyfit/fit/filters.h"
+#include "keyfit/fit/signal.h"
+#include "keyfit/kinematics.h"
+#include "keyfit/rotation.h"
+#include "parallel.h"
+
+namespace keyfit {
+namespace {
+
+// Channel indices of each group that shares key times.
+std::vector<std::vector<int>> key_groups(const Clip& clip, KeySharing sharing) {
+  std::vector<std::vector<int>> groups;
+  const int channels = clip.channel_count();
+  switch (sharing) {
+    case KeySharing::channel:
+      for (int c = 0; c < channels; ++c) groups.push_back({c});
+      break;
+    case KeySharing::joint:
+      for (const Joint& joint : clip.skeleton.joints) {
+        if (joint.channels.empty()) continue;
+        std::vector<int> group;
+        for (std::size_t i = 0; i < joint.channels.size(); ++i) {
+          group.push_back(joint.channel_offset + static_cast<int>(i));
+        }
+        groups.push_back(std::move(group));
+      }
+      break;
+    case KeySharing::pose: {
+      std::vector<int> group(channels);
+      for (int c = 0; c < channels; ++c) group[c] = c;
+      if (channels > 0) groups.push_back(std::move(group));
+      break;
+    }
+  }
+  return groups;
+}
+
+Status validate(const ToleranceOptions& options) {
+  for (const auto& [name, value] :
+       {std::pair{"rotation tolerance", options.rotation_tolerance},
+        std::pair{"translation tolerance", options.translation_tolerance},
+        std::pair{"joint tolerance", options.joint_tolerance},
+        std::pair{"low-pass cutoff", options.lowpass_hz}}) {
+    if (value && !(*value > 0 && std::isfinite(*value))) {
+      return Error{fmt::format("the {} must be a positive number, got {}", name, *value)};
+    }
+  }
+  if (options.lowpass_order < 1 || options.lowpass_order > 8) {
+    return Error{fmt::format("the low-pass order must be 1 to 8, got {}", options.lowpass_order)};
+  }
+  if (!(options.auto_tolerance_jitter > 0))
+    return Error{"the automatic tolerance factor must be positive"};
+  return {};
+}
+
+// The reach of each joint: the largest rest-pose distance to any joint below it. A rotation
+// error of e radians at the joint moves those joints by up to e times the reach.
+std::vector<double> joint_reach(const Skeleton& skeleton) {
+  const int n = static_cast<int>(skeleton.joints.size());
+  std::vector<Eigen::Vector3d> rest(n);
+  for (int j = 0; j < n; ++j) {
+    const auto& offset = skeleton.joints[j].offset;
+    const Eigen::Vector3d local(offset[0], offset[1], offset[2]);
+    rest[j] = skeleton.joints[j].parent < 0 ? local : rest[skeleton.joints[j].parent] + local;
+  }
+  std::vector<double> reach(n, 0.0);
+  for (int d = 0; d < n; ++d) {
+    for (int a = skeleton.joints[d].parent; a >= 0; a = skeleton.joints[a].parent) {
+      reach[a] = std::max(reach[a], (rest[d] - rest[a]).norm());
+    }
+  }
+  return reach;
+}
+
+// The largest number of rotating joints on a chain from the root to an end.
+int longest_chain(const Skeleton& skeleton) {
+  const int n = static_cast<int>(skeleton.joints.size());
+  std::vector<int> depth(n, 0);
+  int longest = 1;
+  for (int j = 0; j < n; ++j) {
+    const Joint& joint = skeleton.joints[j];
+    const bool rotates =
+        std::any_of(joint.channels.begin(), joint.channels.end(),
+                    [](ChannelType t) { return kind_of(t) == ChannelKind::rotation; });
+    depth[j] = (joint.parent >= 0 ? depth[joint.parent] : 0) + (rotates ? 1 : 0);
+    longest = std::max(longest, depth[j]);
+  }
+  return longest;
+}
+
+// Per joint, the largest world-space distance over all frames between the two clips.
+std::vector<double> joint_errors(const Clip& a, const Clip& b) {
+  const int joints = static_cast<int>(a.skeleton.joints.size());
+  std::vector<double> worst(joints, 0.0);
+  std::vector<double> values_a;
+  std::vector<double> values_b;
+  std::vector<Eigen::Vector3d> world_a;
+  std::vector<Eigen::Vector3d> world_b;
+  for (int f = 0; f < a.frame_count; ++f) {
+    gather_frame(a, f, values_a);
+    gather_frame(b, f, values_b);
+    joint_positions(a.skeleton, values_a, world_a);
+    joint_positions(b.skeleton, values_b, world_b);
+    for (int j = 0; j < joints; ++j)
+      worst[j] = std::max(worst[j], (world_a[j] - world_b[j]).norm());
+  }
+  return worst;
+}
+
+}  // namespace
+
+Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOptions& options) {
+  if (Status valid = validate(options); !valid) return valid.error();
+  ToleranceFit result;
+  result.target = clip;
+  Clip& target = result.target;
+  unwrap_rotations(target);
+  const int channels = target.channel_count();
+  const int frames = target.frame_count;
+  result.channels.resize(channels);
+
+  // The data the curves must stay close to.
+  for (int c = 0; c < channels; ++c) {
+    std::span<double> values = target.channel(c);
+    if (options.despike) result.channels[c].despiked = despike(values);
+    if (options.lowpass_hz) {
+      Result<std::vector<double>> filtered = butterworth_lowpass(
+          values, *options.lowpass_hz, 1.0 / target.frame_time, options.lowpass_order);
+      if (!filtered) return filtered.error();
+      std::copy(filtered->begin(), filtered->end(), values.begin());
+    }
+  }
+
+  // Tolerances: the user's, or a multiple of each channel's jitter.
+  std::vector<double> tolerance(channels);
+  const Kernel slope_kernel = derivative_kernel(gaussian_kernel(2.0));
+  std::vector<std::vector<double>> slope_prior(channels);
+  for (int c = 0; c < channels; ++c) {
+    const auto values = target.channel(c);
+    const double jitter = estimate_jitter(values);
+    result.channels[c].jitter = jitter;
+    const bool rotation = target.channel_kind(c) == ChannelKind::rotation;
+    const std::optional<double>& given =
+        rotation ? options.rotation_tolerance : options.translation_tolerance;
+    const double floor = rotation ? options.auto_rotation_floor : options.auto_translation_floor;
+    tolerance[c] = given ? *given : std::max(floor, options.auto_tolerance_jitter * jitter);
+    slope_prior[c] = filter(slope_kernel, values);
+  }
+  // A joint tolerance splits into channel tolerances by each joint's reach; they are
+  // tightened below wherever the measured world-space error is still too large.
+  const std::vector<double> reach = joint_reach(target.skeleton);
+  const double chain = std::sqrt(static_cast<double>(longest_chain(target.skeleton)));
+  if (options.joint_tolerance) {
+    const double budget = *options.joint_tolerance / chain;
+    for (int c = 0; c < channels; ++c) {
+      const ChannelRef ref = target.channel_ref(c);
+      double bound = budget;
+      if (kind_of(ref.type) == ChannelKind::rotation) {
+        // Three angles at one joint: their errors add up to at most sqrt(3) times one.
+        const double radians = budget / std::max(reach[ref.joint], 1e-9) / std::sqrt(3.0);
+        bound = radians * 180.0 / std::numbers::pi;
+      }
+      const bool given = kind_of(ref.type) == ChannelKind::rotation
+                             ? options.rotation_tolerance.has_value()
+                             : options.translation_tolerance.has_value();
+      tolerance[c] = given ? std::min(tolerance[c], bound) : bound;
+    }
+  }
+
+  const std::vector<std::vector<int>> groups = key_groups(target, options.keys);
+  fit::SelectionOptions selection;
+  selection.weighted = options.curve == CurveModel::weighted;
+  selection.min_hold_frames = std::max(8, static_cast<int>(std::lround(0.1 / target.frame_time)));
+  std::vector<fit::GroupFit> fits(groups.size());
+  auto fit_groups = [&](const std::vector<int>& which) {
+    parallel_for(static_cast<int>(which.size()), options.threads, [&](int i) {
+      const std::vector<int>& group = groups[which[i]];
+      std::vector<fit::ChannelTarget> targets;
+      for (int c : group) {
+        targets.push_back(
+            {target.channel(c), tolerance[c], result.channels[c].jitter, slope_prior[c]});
+      }
+      fits[which[i]] = fit::fit_group(targets, frames, selection);
+    });
+  };
+  std::vector<int> all(groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) all[g] = static_cast<int>(g);
+  fit_groups(all);
+
+  KeyedClip& keyed = result.keyed;
+  keyed.skeleton = target.skeleton;
+  keyed.frame_time = target.frame_time;
+  keyed.frame_count = frames;
+  keyed.channels.assign(channels, {});
+  auto collect = [&] {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      for (std::size_t i = 0; i < groups[g].size(); ++i) {
+        keyed.channels[groups[g][i]].keys = fit::to_keys(fits[g].layout, fits[g].values[i]);
+      }
+    }
+  };
+  collect();
+
+  if (options.joint_tolerance) {
+    // Tighten the channels above every joint that is still too far off, and refit them.
+    std::vector<int> group_of(channels);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      for (int c : groups[g]) group_of[c] = static_cast<int>(g);
+    }
+    for (int round = 0; round < 30; ++round) {
+      const std::vector<double> errors = joint_errors(target, sample_keyed_clip(keyed));
+      result.max_joint_error = *std::max_element(errors.begin(), errors.end());
+      if (result.max_joint_error <= *options.joint_tolerance) break;
+      std::vector<unsigned char> refit(groups.size(), 0);
+      for (std::size_t j = 0; j < errors.size(); ++j) {
+        if (errors[j] <= *options.joint_tolerance) continue;
+        const double factor = std::clamp(0.9 * *options.joint_tolerance / errors[j], 0.3, 0.9);
+        for (int a = target.skeleton.joints[j].parent; a >= 0;
+             a = target.skeleton.joints[a].parent) {
+          const Joint& joint = target.skeleton.joints[a];
+          for (std::size_t i = 0; i < joint.channels.size(); ++i) {
+            const int c = joint.channel_offset + static_cast<int>(i);
+            tolerance[c] *= factor;
+            refit[group_of[c]] = 1;
+          }
+        }
+      }
+      std::vector<int> which;
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        if (refit[g]) which.push_back(static_cast<int>(g));
+      }
+      fit_groups(which);
+      collect();
+    }
+  }
+
+  // The achieved error, measured on the written keys with the curve evaluator.
+  std::vector<double> curve(frames);
+  for (int c = 0; c < channels; ++c) {
+    sample(keyed.channels[c].keys, curve);
+    const auto values = target.channel(c);
+    double worst = 0;
+    for (int f = 0; f < frames; ++f) worst = std::max(worst, std::abs(curve[f] - values[f]));
+    result.channels[c].max_error = worst;
+    result.channels[c].tolerance = tolerance[c];
+  }
+  return result;
+}
+
+}  // namespace keyfit
