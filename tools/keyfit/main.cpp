@@ -34,6 +34,12 @@ int main(int argc, char** argv) {
     for (const Command& c : commands) {
       if (c.app->parsed()) command = c.app->get_name();
     }
+    // "A subcommand is required" would hide the word that was wrong: name it.
+    if (const std::vector<std::string> rest = app.remaining(); command.empty() && !rest.empty()) {
+      const bool option = rest.front().starts_with('-');
+      return report_usage_error(
+          fmt::format("unknown {} '{}'", option ? "option" : "command", rest.front()), "");
+    }
     return report_usage_error(e.what(), command);
   }
 

@@ -1,0 +1,590 @@
+// The keyfit program's contract, exercised as a user would run it: exit statuses (0 success,
+// 1 failed input or output, 2 usage error), "keyfit: error: ..." on standard error, outputs
+// that appear only when complete (no partial output, no temporary files left behind), outputs
+// that never overwrite the input, and what each command prints and writes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "keyfit/io/bvh.h"
+#include "test_support.h"
+
+namespace keyfit {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_file;
+using testing::run_keyfit;
+using testing::RunResult;
+using testing::scratch_dir;
+using testing::write_file;
+
+// Two joints and an end site, 9 channels, 4 frames at 25 fps. Line 19 is frame 0.
+constexpr std::string_view kGoodBvh =
+    "HIERARCHY\n"
+    "ROOT Hips\n"
+    "{\n"
+    "\tOFFSET 0 0 0\n"
+    "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+    "\tJOINT Spine\n"
+    "\t{\n"
+    "\t\tOFFSET 0 10 0\n"
+    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+    "\t\tEnd Site\n"
+    "\t\t{\n"
+    "\t\t\tOFFSET 0 5 0\n"
+    "\t\t}\n"
+    "\t}\n"
+    "}\n"
+    "MOTION\n"
+    "Frames: 4\n"
+    "Frame Time: 0.04\n"
+    "1 2 3 10 20 30 -5 0 5\n"
+    "1.5 2 3 11 21 31 -4 0 6\n"
+    "2 2 3 12 22 32 -3 0 7\n"
+    "2.5 2 3 13 23 33 -2 0 8\n";
+
+// kGoodBvh with `from` (which must occur once) replaced by `to`.
+std::string good_bvh_with(std::string_view from, std::string_view to) {
+  std::string text(kGoodBvh);
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Frame 1 (line 20) lacks its last value: the line is 21 bytes, so the reader stops at 20:22.
+std::string short_frame_bvh() {
+  return good_bvh_with("1.5 2 3 11 21 31 -4 0 6\n", "1.5 2 3 11 21 31 -4 0\n");
+}
+
+// Names in a folder, sorted, hidden ones (temporary files) included.
+std::vector<std::string> listing(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// Makes `dir` the working folder (which the program inherits) until the end of the scope, so a
+// test can pass relative spellings such as "./sub/../sub/in.bvh".
+class ScopedWorkingFolder {
+ public:
+  explicit ScopedWorkingFolder(const fs::path& dir) : previous_(fs::current_path()) {
+    fs::current_path(dir);
+  }
+  ~ScopedWorkingFolder() { fs::current_path(previous_); }
+  ScopedWorkingFolder(const ScopedWorkingFolder&) = delete;
+  ScopedWorkingFolder& operator=(const ScopedWorkingFolder&) = delete;
+
+ private:
+  fs::path previous_;
+};
+
+std::string describe(const RunResult& run) {
+  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
+         run.err;
+}
+
+// A usage error: status 2, the error on standard error, nothing on standard output.
+void expect_usage_error(const std::vector<std::string>& arguments) {
+  const RunResult run = run_keyfit(arguments);
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err.rfind("keyfit: error: ", 0), 0u);
+  EXPECT_EQ(run.out, "");
+}
+
+void expect_same_clip(const Clip& a, const Clip& b) {
+  ASSERT_EQ(a.skeleton.joints.size(), b.skeleton.joints.size());
+  for (std::size_t j = 0; j < a.skeleton.joints.size(); ++j) {
+    EXPECT_EQ(a.skeleton.joints[j].name, b.skeleton.joints[j].name);
+    EXPECT_EQ(a.skeleton.joints[j].parent, b.skeleton.joints[j].parent);
+    EXPECT_EQ(a.skeleton.joints[j].offset, b.skeleton.joints[j].offset);
+    EXPECT_EQ(a.skeleton.joints[j].channels, b.skeleton.joints[j].channels);
+    EXPECT_EQ(a.skeleton.joints[j].end_site, b.skeleton.joints[j].end_site);
+  }
+  EXPECT_EQ(a.frame_time, b.frame_time);
+  EXPECT_EQ(a.frame_count, b.frame_count);
+  EXPECT_EQ(a.samples, b.samples);  // the writer's numbers read back exactly
+}
+
+// Writes the generated sample, `duration` seconds long, into `dir`.
+fs::path write_sample(const fs::path& dir, const std::string& duration, const std::string& name) {
+  const fs::path path = dir / name;
+  const RunResult run = run_keyfit({"sample", "--duration", duration, path.string()});
+  EXPECT_EQ(run.exit_code, 0) << describe(run);
+  return path;
+}
+
+// ---------------------------------------------------------------------------------------
+// The command line
+
+TEST(Cli, VersionPrintsVersionAndSucceeds) {
+  const RunResult run = run_keyfit({"--version"});
+  EXPECT_EQ(run.exit_code, 0) << describe(run);
+  EXPECT_EQ(run.out, std::string("keyfit ") + KEYFIT_VERSION + "\n");
+  EXPECT_EQ(run.err, "");
+}
+
+TEST(Cli, ProgramHelpListsEveryCommand) {
+  for (const std::string flag : {"--help", "-h"}) {
+    const RunResult run = run_keyfit({flag});
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, 0);
+    EXPECT_EQ(run.err, "");
+    for (const char* word : {"Usage: keyfit", "--version", "info", "convert", "sample", "reduce"}) {
+      EXPECT_NE(run.out.find(word), std::string::npos) << word;
+    }
+  }
+}
+
+TEST(Cli, EveryCommandHasHelpNamingItsOptions) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"info", {"FILE", "--json"}},
+      {"convert", {"IN", "OUT"}},
+      {"sample", {"OUT", "--duration", "--fps", "--jitter-degrees", "--jitter-units", "--seed"}},
+      {"reduce",
+       {"IN", "-o,--output", "--method", "paper", "--threads", "--quiet", "--hysteresis",
+        "--accuracy", "--max-iterations", "--direct-evaluation"}},
+  };
+  for (const auto& [command, words] : commands) {
+    const RunResult run = run_keyfit({command, "--help"});
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, 0);
+    EXPECT_EQ(run.err, "");
+    EXPECT_NE(run.out.find("Usage: keyfit " + command), std::string::npos);
+    for (const std::string& word : words) {
+      EXPECT_NE(run.out.find(word), std::string::npos) << command << ": " << word;
+    }
+  }
+}
+
+TEST(Cli, NoCommandIsUsageError) {
+  expect_usage_error({});
+}
+
+TEST(Cli, UnknownCommandIsUsageError) {
+  const RunResult run = run_keyfit({"frobnicate", "x.bvh"});
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err.rfind("keyfit: error: ", 0), 0u);
+  EXPECT_NE(run.err.find("frobnicate"), std::string::npos);
+  EXPECT_EQ(run.out, "");
+}
+
+TEST(Cli, UnknownOptionIsUsageError) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "in.bvh";
+  write_file(input, kGoodBvh);
+  for (const std::vector<std::string>& arguments :
+       {std::vector<std::string>{"--bogus"},
+        {"info", "--bogus", input.string()},
+        {"convert", "--bogus", input.string(), (dir / "out.bvh").string()},
+        {"sample", "--bogus", (dir / "s.bvh").string()},
+        {"reduce", input.string(), "-o", (dir / "k.json").string(), "--bogus"}}) {
+    const RunResult run = run_keyfit(arguments);
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_EQ(run.err.rfind("keyfit: error: ", 0), 0u);
+    EXPECT_NE(run.err.find("--bogus"), std::string::npos);
+  }
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"in.bvh"});
+}
+
+TEST(Cli, MissingRequiredArgumentIsUsageError) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "in.bvh";
+  write_file(input, kGoodBvh);
+  expect_usage_error({"info"});
+  expect_usage_error({"info", "--json"});
+  expect_usage_error({"convert"});
+  expect_usage_error({"convert", input.string()});
+  expect_usage_error({"sample"});
+  expect_usage_error({"reduce"});
+  expect_usage_error({"reduce", "-o", (dir / "k.json").string()});
+  expect_usage_error({"reduce", input.string(), "-o"});
+  expect_usage_error({"sample", (dir / "s.bvh").string(), "--duration"});
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"in.bvh"});
+}
+
+TEST(Cli, BadOptionValueIsUsageError) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "in.bvh";
+  write_file(input, kGoodBvh);
+  const std::string out = (dir / "s.bvh").string();
+  expect_usage_error({"sample", "--duration", "abc", out});
+  expect_usage_error({"sample", "--duration", "0", out});  // below the 1 s minimum
+  expect_usage_error({"sample", "--fps", "-30", out});
+  expect_usage_error({"reduce", input.string(), "-o", (dir / "k.json").string(), "--threads", "x"});
+  expect_usage_error(
+      {"reduce", input.string(), "-o", (dir / "k.json").string(), "--max-iterations", "-1"});
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"in.bvh"});
+}
+
+// ---------------------------------------------------------------------------------------
+// info
+
+TEST(Cli, InfoOnMissingFileFailsNamingThePath) {
+  const fs::path missing = scratch_dir() / "no-such-file.bvh";
+  const RunResult run = run_keyfit({"info", missing.string()});
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err.rfind("keyfit: error: " + missing.string() + ": ", 0), 0u);
+  EXPECT_EQ(run.out, "");
+}
+
+TEST(Cli, InfoOnMalformedBvhNamesLineAndColumn) {
+  const fs::path dir = scratch_dir();
+  const fs::path bad = dir / "short-frame.bvh";
+  write_file(bad, short_frame_bvh());
+  const RunResult run = run_keyfit({"info", bad.string()});
+  EXPECT_EQ(run.exit_code, 1) << describe(run);
+  EXPECT_EQ(run.err,
+            "keyfit: error: " + bad.string() + ":20:22: expected 9 values in frame 1, found 8\n");
+  EXPECT_EQ(run.out, "");
+
+  // Other faults: the same shape of message, PATH:LINE:COLUMN: reason.
+  const std::vector<std::string> others = {
+      good_bvh_with("2 2 3 12 22 32 -3 0 7\n", "2 2 3 12 x 32 -3 0 7\n"),  // not a number
+      good_bvh_with("Frames: 4\n", "Frames: 5\n"),                         // too few frames
+      good_bvh_with("CHANNELS 3 Zrotation", "CHANNELS 3 Wrotation"),       // unknown channel
+      std::string(kGoodBvh.substr(0, kGoodBvh.find("MOTION"))),            // no motion
+  };
+  for (std::size_t i = 0; i < others.size(); ++i) {
+    const fs::path path = dir / ("bad" + std::to_string(i) + ".bvh");
+    write_file(path, others[i]);
+    const RunResult other = run_keyfit({"info", path.string()});
+    SCOPED_TRACE(describe(other));
+    EXPECT_EQ(other.exit_code, 1);
+    const std::regex shape(
+        "keyfit: error: " +
+        std::regex_replace(path.string(), std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+        ":[1-9][0-9]*:[1-9][0-9]*: .+\n");
+    EXPECT_TRUE(std::regex_match(other.err, shape));
+  }
+}
+
+TEST(Cli, InfoOnUnknownExtensionIsUsageError) {
+  const fs::path text = scratch_dir() / "capture.txt";
+  write_file(text, kGoodBvh);
+  expect_usage_error({"info", text.string()});
+}
+
+TEST(Cli, InfoDescribesAGoodFile) {
+  const fs::path input = scratch_dir() / "good.bvh";
+  write_file(input, kGoodBvh);
+  const RunResult run = run_keyfit({"info", input.string()});
+  SCOPED_TRACE(describe(run));
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.err, "");
+  for (const char* line :
+       {"format:     BVH\n", "frames:     4\n", "frame rate: 25 fps (frame time 0.04 s)\n",
+        "duration:   0.160 s\n", "joints:     2 (+1 end sites)\n",
+        "channels:   9 (3 translation, 6 rotation;"}) {
+    EXPECT_NE(run.out.find(line), std::string::npos) << line;
+  }
+  // One row per channel: label, kind, min, max.
+  for (const char* row :
+       {R"(\nHips\.Xposition +translation +1 +2\.5\n)", R"(\nHips\.Yposition +translation +2 +2\n)",
+        R"(\nHips\.Zrotation +rotation +10 +13\n)", R"(\nSpine\.Zrotation +rotation +-5 +-2\n)",
+        R"(\nSpine\.Yrotation +rotation +5 +8\n)"}) {
+    EXPECT_TRUE(std::regex_search(run.out, std::regex(row))) << row;
+  }
+}
+
+TEST(Cli, InfoJsonHasTheFacts) {
+  const fs::path input = scratch_dir() / "good.bvh";
+  write_file(input, kGoodBvh);
+  const RunResult run = run_keyfit({"info", "--json", input.string()});
+  ASSERT_EQ(run.exit_code, 0) << describe(run);
+  EXPECT_EQ(run.err, "");
+  const nlohmann::json info = nlohmann::json::parse(run.out);
+  EXPECT_EQ(info.at("format"), "BVH");
+  EXPECT_EQ(info.at("frames"), 4);
+  EXPECT_DOUBLE_EQ(info.at("frame_rate").get<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(info.at("frame_time").get<double>(), 0.04);
+  EXPECT_DOUBLE_EQ(info.at("duration").get<double>(), 0.16);
+  EXPECT_EQ(info.at("joints"), 2);
+  const nlohmann::json& channels = info.at("channels");
+  ASSERT_EQ(channels.size(), 9u);
+  EXPECT_EQ(channels[0].at("channel"), "Hips.Xposition");
+  EXPECT_EQ(channels[0].at("kind"), "translation");
+  EXPECT_EQ(channels[0].at("min"), 1.0);
+  EXPECT_EQ(channels[0].at("max"), 2.5);
+  EXPECT_EQ(channels[8].at("channel"), "Spine.Yrotation");
+  EXPECT_EQ(channels[8].at("kind"), "rotation");
+  EXPECT_EQ(channels[8].at("min"), 5.0);
+  EXPECT_EQ(channels[8].at("max"), 8.0);
+}
+
+// ---------------------------------------------------------------------------------------
+// convert
+
+TEST(Cli, ConvertCopiesEveryFrame) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  const fs::path sample = write_sample(dir, "1", "sample.bvh");
+  for (const fs::path& in : {input, sample}) {
+    const fs::path out = dir / ("copy-of-" + in.filename().string());
+    const RunResult run = run_keyfit({"convert", in.string(), out.string()});
+    SCOPED_TRACE(describe(run));
+    ASSERT_EQ(run.exit_code, 0);
+    EXPECT_EQ(run.err, "");
+    Result<Clip> original = bvh::read_file(in);
+    Result<Clip> copy = bvh::read_file(out);
+    ASSERT_TRUE(original) << original.error().message;
+    ASSERT_TRUE(copy) << copy.error().message;
+    expect_same_clip(*original, *copy);
+  }
+  EXPECT_EQ(read_file(input), kGoodBvh);
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"copy-of-good.bvh", "copy-of-sample.bvh",
+                                                    "good.bvh", "sample.bvh"}));
+}
+
+TEST(Cli, ConvertToUnknownExtensionIsUsageError) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  expect_usage_error({"convert", input.string(), (dir / "out.txt").string()});
+  expect_usage_error({"convert", input.string(), (dir / "out").string()});
+  write_file(dir / "in.fbx", kGoodBvh);
+  expect_usage_error({"convert", (dir / "in.fbx").string(), (dir / "out.bvh").string()});
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"good.bvh", "in.fbx"}));
+}
+
+TEST(Cli, ConvertRefusesToOverwriteItsInput) {
+  const fs::path dir = scratch_dir();
+  const fs::path sub = dir / "sub";
+  fs::create_directories(sub);
+  const fs::path input = sub / "in.bvh";
+  write_file(input, kGoodBvh);
+  fs::create_symlink(input, dir / "link.bvh");
+  ASSERT_EQ(::link(input.c_str(), (dir / "hard.bvh").c_str()), 0);
+
+  const ScopedWorkingFolder working_folder(dir);
+  const std::vector<std::pair<fs::path, fs::path>> cases = {
+      {input, input},
+      {"sub/in.bvh", "sub/in.bvh"},
+      {"sub/in.bvh", input},
+      {input, "./sub/../sub/in.bvh"},
+      {"sub/in.bvh", sub / "." / "in.bvh"},
+      {input, dir / "link.bvh"},  // a symlink to the input
+      {input, "link.bvh"},
+      {"link.bvh", input},        // the input through the symlink
+      {input, dir / "hard.bvh"},  // a second name of the same file
+  };
+  for (const auto& [in, output] : cases) {
+    const RunResult run = run_keyfit({"convert", in.string(), output.string()});
+    SCOPED_TRACE(in.string() + " -> " + output.string() + "\n" + describe(run));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_EQ(run.err.rfind("keyfit: error: ", 0), 0u);
+    EXPECT_NE(run.err.find(output.string()), std::string::npos);
+    EXPECT_EQ(run.out, "");
+    EXPECT_EQ(read_file(input), kGoodBvh);
+    EXPECT_TRUE(fs::is_symlink(dir / "link.bvh"));
+    EXPECT_EQ(fs::hard_link_count(input), 2u);
+  }
+  EXPECT_EQ(listing(sub), std::vector<std::string>{"in.bvh"});
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"hard.bvh", "link.bvh", "sub"}));
+}
+
+TEST(Cli, ConvertOfBadInputLeavesNoOutput) {
+  const fs::path dir = scratch_dir();
+  const fs::path bad = dir / "bad.bvh";
+  write_file(bad, short_frame_bvh());
+  const RunResult run = run_keyfit({"convert", bad.string(), (dir / "out.bvh").string()});
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err.rfind("keyfit: error: " + bad.string() + ":20:22: ", 0), 0u);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"bad.bvh"});  // no output, no temp file
+  EXPECT_EQ(read_file(bad), short_frame_bvh());
+
+  // An output that already exists is left as it was.
+  write_file(dir / "out.bvh", "previous");
+  EXPECT_EQ(run_keyfit({"convert", bad.string(), (dir / "out.bvh").string()}).exit_code, 1);
+  EXPECT_EQ(read_file(dir / "out.bvh"), "previous");
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"bad.bvh", "out.bvh"}));
+}
+
+TEST(Cli, ConvertIntoMissingFolderFailsNamingThePath) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  const fs::path out = dir / "no-such-folder" / "out.bvh";
+  const RunResult run = run_keyfit({"convert", input.string(), out.string()});
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err.rfind("keyfit: error: " + out.string() + ": ", 0), 0u);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"good.bvh"});
+}
+
+TEST(Cli, ConvertOntoAFolderFailsAndLeavesNoTemporaryFile) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  fs::create_directories(dir / "folder.bvh");
+  const RunResult run = run_keyfit({"convert", input.string(), (dir / "folder.bvh").string()});
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err.rfind("keyfit: error: " + (dir / "folder.bvh").string() + ": ", 0), 0u);
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"folder.bvh", "good.bvh"}));
+  EXPECT_TRUE(listing(dir / "folder.bvh").empty());
+}
+
+// ---------------------------------------------------------------------------------------
+// sample
+
+TEST(Cli, SampleWritesAClipInfoReads) {
+  const fs::path dir = scratch_dir();
+  const fs::path out = dir / "walk.bvh";
+  const RunResult run = run_keyfit({"sample", out.string()});
+  ASSERT_EQ(run.exit_code, 0) << describe(run);
+  EXPECT_EQ(run.err, "");
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"walk.bvh"});
+
+  const RunResult info = run_keyfit({"info", "--json", out.string()});
+  ASSERT_EQ(info.exit_code, 0) << describe(info);
+  const nlohmann::json facts = nlohmann::json::parse(info.out);
+  EXPECT_EQ(facts.at("format"), "BVH");
+  EXPECT_NEAR(facts.at("frames").get<int>(), 1200, 1);
+  EXPECT_NEAR(facts.at("frame_rate").get<double>(), 120.0, 1e-6);
+  EXPECT_NEAR(facts.at("duration").get<double>(), 10.0, 0.02);
+  EXPECT_GE(facts.at("joints").get<int>(), 15);
+  EXPECT_LE(facts.at("joints").get<int>(), 30);
+  EXPECT_GE(facts.at("channels").size(), 3u * facts.at("joints").get<unsigned>());
+}
+
+TEST(Cli, SampleFailures) {
+  const fs::path dir = scratch_dir();
+  expect_usage_error({"sample", (dir / "walk.txt").string()});
+  const fs::path out = dir / "missing" / "walk.bvh";
+  const RunResult run = run_keyfit({"sample", out.string()});
+  EXPECT_EQ(run.exit_code, 1) << describe(run);
+  EXPECT_EQ(run.err.rfind("keyfit: error: " + out.string() + ": ", 0), 0u);
+  EXPECT_TRUE(listing(dir).empty());
+}
+
+// ---------------------------------------------------------------------------------------
+// reduce
+
+TEST(Cli, ReduceWritesKeysAndFittedClip) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = write_sample(dir, "2", "walk.bvh");
+  const std::string before = read_file(input);
+  const fs::path keys = dir / "walk.keys.json";
+  const fs::path fitted = dir / "walk.fitted.bvh";
+  const RunResult run = run_keyfit(
+      {"reduce", input.string(), "-o", keys.string(), "-o", fitted.string(), "--method", "paper"});
+  SCOPED_TRACE(describe(run));
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_EQ(run.err, "");
+  EXPECT_EQ(listing(dir),
+            (std::vector<std::string>{"walk.bvh", "walk.fitted.bvh", "walk.keys.json"}));
+  EXPECT_EQ(read_file(input), before);
+
+  Result<Clip> original = bvh::read_file(input);
+  ASSERT_TRUE(original) << original.error().message;
+  EXPECT_EQ(original->frame_count, 240);
+
+  const nlohmann::json document = nlohmann::json::parse(read_file(keys));
+  EXPECT_EQ(document.at("format"), "keyfit.keys");
+  EXPECT_EQ(document.at("frame_count"), original->frame_count);
+  EXPECT_DOUBLE_EQ(document.at("frame_time").get<double>(), original->frame_time);
+  const nlohmann::json& channels = document.at("channels");
+  ASSERT_EQ(channels.size(), static_cast<std::size_t>(original->channel_count()));
+  for (int c = 0; c < original->channel_count(); ++c) {
+    const ChannelRef ref = original->channel_ref(c);
+    EXPECT_EQ(channels[c].at("joint"), original->skeleton.joints[ref.joint].name) << c;
+    EXPECT_EQ(channels[c].at("channel"), channel_name(ref.type)) << c;
+    EXPECT_GE(channels[c].at("keys").size(), 1u) << c;
+  }
+
+  // The fitted curves sampled at every original frame, close to the jittered input.
+  Result<Clip> curves = bvh::read_file(fitted);
+  ASSERT_TRUE(curves) << curves.error().message;
+  ASSERT_EQ(curves->channel_count(), original->channel_count());
+  EXPECT_EQ(curves->frame_count, original->frame_count);
+  EXPECT_DOUBLE_EQ(curves->frame_time, original->frame_time);
+  double worst = 0;
+  for (std::size_t i = 0; i < original->samples.size(); ++i) {
+    worst = std::max(worst, std::abs(original->samples[i] - curves->samples[i]));
+  }
+  EXPECT_LT(worst, 20.0);
+  EXPECT_NE(original->samples, curves->samples);  // jitter removed, not a copy
+}
+
+TEST(Cli, ReduceUsageErrors) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  const std::string keys = (dir / "k.json").string();
+  expect_usage_error({"reduce", input.string(), "-o", keys, "--method", "magic"});
+  expect_usage_error({"reduce", input.string(), "-o", keys, "--method"});
+  expect_usage_error({"reduce", input.string()});  // no -o
+  expect_usage_error({"reduce", input.string(), "-o", (dir / "k.txt").string()});
+  expect_usage_error({"reduce", input.string(), "-o", input.string()});
+  expect_usage_error({"reduce", input.string(), "-o", keys, "-o", keys});
+  write_file(dir / "in.txt", kGoodBvh);
+  expect_usage_error({"reduce", (dir / "in.txt").string(), "-o", keys});
+  EXPECT_EQ(read_file(input), kGoodBvh);
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"good.bvh", "in.txt"}));
+}
+
+TEST(Cli, ReduceOfBadInputLeavesNoOutputs) {
+  const fs::path dir = scratch_dir();
+  const fs::path bad = dir / "bad.bvh";
+  write_file(bad, short_frame_bvh());
+  const RunResult run = run_keyfit(
+      {"reduce", bad.string(), "-o", (dir / "k.json").string(), "-o", (dir / "f.bvh").string()});
+  SCOPED_TRACE(describe(run));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err,
+            "keyfit: error: " + bad.string() + ":20:22: expected 9 values in frame 1, found 8\n");
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"bad.bvh"});
+  EXPECT_EQ(read_file(bad), short_frame_bvh());
+}
+
+// Outputs are checked before the fit, so one that cannot be written fails the run before any
+// other output is written.
+TEST(Cli, ReduceFailingOnALaterOutputLeavesNoOutputs) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  fs::create_directories(dir / "folder.bvh");
+  for (const fs::path& second : {dir / "missing" / "f.bvh", dir / "folder.bvh"}) {
+    const RunResult run = run_keyfit(
+        {"reduce", input.string(), "-q", "-o", (dir / "k.json").string(), "-o", second.string()});
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_EQ(run.err.rfind("keyfit: error: " + second.string() + ": ", 0), 0u);
+    EXPECT_EQ(run.out, "");
+    EXPECT_EQ(listing(dir), (std::vector<std::string>{"folder.bvh", "good.bvh"}));
+    EXPECT_TRUE(listing(dir / "folder.bvh").empty());
+  }
+}
+
+// "k.json" and "./k.json" are one output (weakly_canonical alone would tell them apart).
+TEST(Cli, ReduceRefusesTheSameOutputSpelledTwoWays) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  const ScopedWorkingFolder working_folder(dir);
+  expect_usage_error({"reduce", "good.bvh", "-o", "k.json", "-o", "./k.json"});
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"good.bvh"});
+}
+
+}  // namespace
+}  // namespace keyfit
