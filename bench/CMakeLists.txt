@@ -6,3 +6,22 @@ if(KEYFIT_BENCH_SOURCES)
   target_link_libraries(keyfit_bench PRIVATE keyfit_core benchmark::benchmark_main keyfit_warnings)
   target_compile_definitions(keyfit_bench PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
 endif()
+
+# The methods keyfit is compared with: RDP and greedy insertion with Catmull-Rom tangents,
+# uniform spacing, Salient Poses (baselines.h).
+add_library(keyfit_baselines STATIC baselines.cpp)
+target_include_directories(keyfit_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(keyfit_baselines PUBLIC keyfit_core PRIVATE keyfit_warnings)
+
+# The baselines' tests. tests/CMakeLists.txt also compiles tests/baselines_test.cpp into
+# keyfit_tests (it takes every *_test.cpp), where the file is empty without
+# KEYFIT_BASELINE_TESTS; here it is built against keyfit_baselines.
+if(KEYFIT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(keyfit_baseline_tests ${PROJECT_SOURCE_DIR}/tests/baselines_test.cpp)
+  target_link_libraries(keyfit_baseline_tests PRIVATE keyfit_baselines GTest::gtest_main
+                                                      keyfit_warnings)
+  target_compile_definitions(keyfit_baseline_tests PRIVATE KEYFIT_BASELINE_TESTS)
+  gtest_discover_tests(keyfit_baseline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
