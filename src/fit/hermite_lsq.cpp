@@ -13,19 +13,34 @@ void KeyLayout::set_uniform_handles() {
   for (int k = 0; k < segments; ++k) {
     out_handle[k] = in_handle[k] = frames[k + 1] - frames[k];
   }
+  parameters.assign(segments, {});
   corner.resize(frames.size(), 0);
+}
+
+void KeyLayout::refresh_parameters(int k) {
+  parameters.resize(std::max(0, key_count() - 1));
+  const int a = frames[k];
+  const int b = frames[k + 1];
+  const double d = b - a;
+  std::vector<double>& u = parameters[k];
+  if (out_handle[k] == d && in_handle[k] == d) {
+    u.clear();
+    return;
+  }
+  const HermiteSegment segment{{static_cast<double>(a), 0.0},
+                               {static_cast<double>(b), 0.0},
+                               {out_handle[k], 0.0},
+                               {in_handle[k], 0.0}};
+  u.resize(b - a + 1);
+  for (int f = a; f <= b; ++f) u[f - a] = solve_parameter(segment, f);
 }
 
 double segment_parameter(const KeyLayout& layout, int k, int f) {
   const int a = layout.frames[k];
-  const int b = layout.frames[k + 1];
-  const double d = b - a;
-  if (layout.out_handle[k] == d && layout.in_handle[k] == d) return (f - a) / d;
-  const HermiteSegment segment{{static_cast<double>(a), 0.0},
-                               {static_cast<double>(b), 0.0},
-                               {layout.out_handle[k], 0.0},
-                               {layout.in_handle[k], 0.0}};
-  return solve_parameter(segment, f);
+  if (k < static_cast<int>(layout.parameters.size()) && !layout.parameters[k].empty()) {
+    return layout.parameters[k][f - a];
+  }
+  return (f - a) / static_cast<double>(layout.frames[k + 1] - a);
 }
 
 namespace {

@@ -21,10 +21,15 @@ struct KeyLayout {
   std::vector<double> out_handle;     // per segment: frame part of the tangent leaving key k
   std::vector<double> in_handle;      // per segment: frame part of the tangent entering key k+1
   std::vector<unsigned char> corner;  // per key: separate in and out slopes
+  // Per segment, the parameter u of each of its frames when its handles are not at a third
+  // (empty otherwise: then u is linear in the frame). Kept by refresh_parameters.
+  std::vector<std::vector<double>> parameters;
 
   int key_count() const { return static_cast<int>(frames.size()); }
   // Handles at a third of each interval (tangent frame part = interval): glTF's model.
   void set_uniform_handles();
+  // Recomputes the cached parameters of segment k after its handles changed.
+  void refresh_parameters(int k);
 };
 
 // The values and slopes of the keys.

@@ -144,6 +144,8 @@ void refit(std::span<const ChannelTarget> channels, GroupFit& fit, int first, in
   }
 }
 
+// Keeps the handles of untouched segments (refined in weighted mode); new segments get handles
+// at a third of their interval.
 void insert_key(GroupFit& fit, int position, int frame) {
   auto& layout = fit.layout;
   layout.frames.insert(layout.frames.begin() + position, frame);
@@ -155,7 +157,15 @@ void insert_key(GroupFit& fit, int position, int frame) {
     values.slope_in.insert(values.slope_in.begin() + position, 0.0);
     values.slope_out.insert(values.slope_out.begin() + position, 0.0);
   }
-  layout.set_uniform_handles();
+  // Segment position - 1 splits into position - 1 and position.
+  const int split = position - 1;
+  layout.out_handle.insert(layout.out_handle.begin() + split, 0.0);
+  layout.in_handle.insert(layout.in_handle.begin() + split, 0.0);
+  layout.parameters.insert(layout.parameters.begin() + split, std::vector<double>());
+  for (int k : {split, split + 1}) {
+    layout.out_handle[k] = layout.in_handle[k] = layout.frames[k + 1] - layout.frames[k];
+    layout.parameters[k].clear();
+  }
 }
 
 void erase_key(GroupFit& fit, int position) {
@@ -168,8 +178,78 @@ void erase_key(GroupFit& fit, int position) {
     values.slope_in.erase(values.slope_in.begin() + position);
     values.slope_out.erase(values.slope_out.begin() + position);
   }
-  layout.set_uniform_handles();
+  // Segments position - 1 and position merge into position - 1.
+  const int merged = position - 1;
+  layout.out_handle.erase(layout.out_handle.begin() + position);
+  layout.in_handle.erase(layout.in_handle.begin() + position);
+  layout.parameters.erase(layout.parameters.begin() + position);
+  layout.out_handle[merged] = layout.in_handle[merged] =
+      layout.frames[merged + 1] - layout.frames[merged];
+  layout.parameters[merged].clear();
 }
+
+// Keys [first, last] of a fit and the segments between them, to put back after a trial.
+struct WindowSnapshot {
+  int first = 0;
+  std::vector<int> frames;
+  std::vector<unsigned char> corner, hold;
+  std::vector<double> out_handle, in_handle;
+  std::vector<std::vector<double>> parameters;
+  std::vector<KeyValues> values;
+
+  static WindowSnapshot take(const GroupFit& fit, int first, int last) {
+    const KeyLayout& layout = fit.layout;
+    auto keys = [&](const auto& v) { return std::vector(v.begin() + first, v.begin() + last + 1); };
+    auto segments = [&](const auto& v) { return std::vector(v.begin() + first, v.begin() + last); };
+    WindowSnapshot snapshot{first,
+                            keys(layout.frames),
+                            keys(layout.corner),
+                            keys(fit.hold),
+                            segments(layout.out_handle),
+                            segments(layout.in_handle),
+                            segments(layout.parameters),
+                            {}};
+    for (const KeyValues& v : fit.values) {
+      snapshot.values.push_back({keys(v.value), keys(v.slope_in), keys(v.slope_out)});
+    }
+    return snapshot;
+  }
+
+  // Replaces the `keys_now` keys that stand at `first` now by the saved ones.
+  void restore(GroupFit& fit, int keys_now) const {
+    auto put_keys = [&](auto& v, const auto& saved) {
+      v.erase(v.begin() + first, v.begin() + first + keys_now);
+      v.insert(v.begin() + first, saved.begin(), saved.end());
+    };
+    auto put_segments = [&](auto& v, const auto& saved) {
+      v.erase(v.begin() + first, v.begin() + first + keys_now - 1);
+      v.insert(v.begin() + first, saved.begin(), saved.end());
+    };
+    KeyLayout& layout = fit.layout;
+    put_keys(layout.frames, frames);
+    put_keys(layout.corner, corner);
+    put_keys(fit.hold, hold);
+    put_segments(layout.out_handle, out_handle);
+    put_segments(layout.in_handle, in_handle);
+    put_segments(layout.parameters, parameters);
+    for (std::size_t c = 0; c < fit.values.size(); ++c) {
+      put_keys(fit.values[c].value, values[c].value);
+      put_keys(fit.values[c].slope_in, values[c].slope_in);
+      put_keys(fit.values[c].slope_out, values[c].slope_out);
+    }
+  }
+};
+
+// Time-handle shapes tried for a merged segment in weighted mode, as multiples of the
+// interval (1, 1 is the third-of-interval handle); nearest to it first.
+constexpr std::array<std::array<double, 2>, 8> kHandleShapes = {{{0.75, 0.75},
+                                                                 {1.35, 1.35},
+                                                                 {0.6, 1.3},
+                                                                 {1.3, 0.6},
+                                                                 {0.5, 0.5},
+                                                                 {1.8, 1.8},
+                                                                 {0.4, 1.8},
+                                                                 {1.8, 0.4}}};
 
 }  // namespace
 
@@ -193,8 +273,10 @@ double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit,
   return worst;
 }
 
-GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
-                   const SelectionOptions& options) {
+namespace {
+
+GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int frame_count,
+                               const SelectionOptions& options, double margin) {
   GroupFit fit;
   fit.values.resize(channels.size());
   KeyLayout& layout = fit.layout;
@@ -237,7 +319,7 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
       continue;
     }
     while (a < limit) {
-      a = farthest_reach(channels, a, limit, options.greedy_margin);
+      a = farthest_reach(channels, a, limit, margin);
       layout.frames.push_back(a);
     }
   }
@@ -292,15 +374,32 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
       if (fit.hold[k] || std::binary_search(mandatory.begin(), mandatory.end(), layout.frames[k])) {
         continue;
       }
-      GroupFit trial = fit;
-      erase_key(trial, k);
+      // Try in place; on failure the window [k - 2, k + 2] is put back as it was.
+      const WindowSnapshot snapshot =
+          WindowSnapshot::take(fit, std::max(0, k - 2), std::min(layout.key_count() - 1, k + 2));
+      erase_key(fit, k);
       const int first = std::max(0, k - 2);
-      const int last = std::min(trial.layout.key_count() - 1, k + 1);
-      refit(channels, trial, first, last, true);
-      if (worst_ratio(channels, trial, first, last) <= 1.0) {
-        fit = std::move(trial);
+      const int last = std::min(layout.key_count() - 1, k + 1);
+      refit(channels, fit, first, last, true);
+      double ratio = worst_ratio(channels, fit, first, last);
+      if (ratio > 1.0 && ratio < 2.0 && options.weighted) {
+        // Free time handles reshape the merged segment; try a few shapes.
+        const int merged = k - 1;
+        const double interval = layout.frames[k] - layout.frames[merged];
+        for (const auto& shape : kHandleShapes) {
+          fit.layout.out_handle[merged] = shape[0] * interval;
+          fit.layout.in_handle[merged] = shape[1] * interval;
+          fit.layout.refresh_parameters(merged);
+          refit(channels, fit, first, last, true);
+          ratio = worst_ratio(channels, fit, first, last);
+          if (ratio <= 1.0) break;
+        }
+      }
+      if (ratio <= 1.0) {
         removed = true;
         --k;
+      } else {
+        snapshot.restore(fit, last - first + 1);
       }
     }
     if (!removed) break;
@@ -310,6 +409,13 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
   refit(channels, global, 0, layout.key_count() - 1, false);
   if (worst_ratio(channels, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
   return fit;
+}
+
+}  // namespace
+
+GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
+                   const SelectionOptions& options) {
+  return fit_group_with_margin(channels, frame_count, options, options.greedy_margin);
 }
 
 }  // namespace keyfit::fit
