@@ -13,6 +13,13 @@ add_library(keyfit_baselines STATIC baselines.cpp)
 target_include_directories(keyfit_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(keyfit_baselines PUBLIC keyfit_core PRIVATE keyfit_warnings)
 
+# The quality benchmark: keys kept and error per file, method and tolerance (quality.cpp).
+# Run: build/bench/keyfit_quality --help
+add_executable(keyfit_quality quality.cpp)
+target_link_libraries(keyfit_quality PRIVATE keyfit_baselines CLI11::CLI11
+                                             nlohmann_json::nlohmann_json keyfit_warnings)
+target_compile_definitions(keyfit_quality PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
+
 # The baselines' tests. tests/CMakeLists.txt also compiles tests/baselines_test.cpp into
 # keyfit_tests (it takes every *_test.cpp), where the file is empty without
 # KEYFIT_BASELINE_TESTS; here it is built against keyfit_baselines.
