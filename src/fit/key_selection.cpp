@@ -94,36 +94,39 @@ int farthest_reach(std::span<const ChannelTarget> channels, int a, int limit, do
   return good;
 }
 
-// Still spans of every channel: [first, last] pairs, at least min_frames long, where each
-// channel stays within 90% of its tolerance of one value.
+// Still spans of every channel: [first, last] pairs, at least min_frames long. A span is
+// still when the channel's smoothed signal stays within the smaller of its tolerance and
+// 1.5 jitter deviations (so slow motion near an extremum is not mistaken for a hold), and
+// its raw samples stay within 90% of the tolerance of their mid-range, which the hold keys
+// then take as their value.
 std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> channels, int frames,
                                             int min_frames) {
+  std::vector<std::vector<double>> smooth;
+  const Kernel kernel = gaussian_kernel(2.0);
+  for (const ChannelTarget& channel : channels) smooth.push_back(filter(kernel, channel.data));
+  auto still = [&](int first, int last) {
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      const auto raw = channels[c].data.subspan(first, last - first + 1);
+      const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
+      if (*hi - *lo > 1.8 * channels[c].tolerance) return false;
+      const auto [slo, shi] =
+          std::minmax_element(smooth[c].begin() + first, smooth[c].begin() + last + 1);
+      const double band = std::min(channels[c].tolerance, 1.5 * channels[c].jitter + 1e-12);
+      if (*shi - *slo > band) return false;
+    }
+    return true;
+  };
   std::vector<std::array<int, 2>> spans;
   int start = 0;
-  while (start < frames) {
-    int end = start;  // extend while every channel's range stays within 1.8 tolerances
-    std::vector<double> lo(channels.size());
-    std::vector<double> hi(channels.size());
-    for (std::size_t c = 0; c < channels.size(); ++c) lo[c] = hi[c] = channels[c].data[start];
-    while (end + 1 < frames) {
-      bool still = true;
-      for (std::size_t c = 0; c < channels.size() && still; ++c) {
-        const double v = channels[c].data[end + 1];
-        still = std::max(hi[c], v) - std::min(lo[c], v) <= 1.8 * channels[c].tolerance;
-      }
-      if (!still) break;
-      ++end;
-      for (std::size_t c = 0; c < channels.size(); ++c) {
-        lo[c] = std::min(lo[c], channels[c].data[end]);
-        hi[c] = std::max(hi[c], channels[c].data[end]);
-      }
-    }
-    if (end - start + 1 >= min_frames) {
-      spans.push_back({start, end});
-      start = end + 1;
-    } else {
+  while (start + min_frames <= frames) {
+    if (!still(start, start + min_frames - 1)) {
       ++start;
+      continue;
     }
+    int end = start + min_frames - 1;
+    while (end + 1 < frames && still(start, end + 1)) ++end;
+    spans.push_back({start, end});
+    start = end + 1;
   }
   return spans;
 }
@@ -275,6 +278,79 @@ double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit,
 
 namespace {
 
+void insert_at(GroupFit& fit, const std::vector<int>& frames) {
+  for (int frame : frames) {
+    const auto& keys = fit.layout.frames;
+    const int position =
+        static_cast<int>(std::lower_bound(keys.begin(), keys.end(), frame) - keys.begin());
+    if (position < static_cast<int>(keys.size()) && keys[position] == frame) continue;
+    insert_key(fit, position, frame);
+  }
+}
+
+// Inserts a key at the worst frame of each segment that breaks the bound and refits, until
+// none does. It ends: with a key at every frame the curve meets every sample.
+void insert_until_within(std::span<const ChannelTarget> channels, GroupFit& fit) {
+  const KeyLayout& layout = fit.layout;
+  for (int round = 0; round < 100000; ++round) {
+    std::vector<int> inserts;
+    for (int k = 0; k + 1 < layout.key_count(); ++k) {
+      int frame = -1;
+      if (worst_ratio(channels, fit, k, k + 1, &frame) <= 1.0) continue;
+      const int a = layout.frames[k];
+      const int b = layout.frames[k + 1];
+      if (b - a < 2) continue;  // both frames are keys already: nothing to insert
+      if (frame <= a || frame >= b) frame = (a + b) / 2;
+      inserts.push_back(frame);
+    }
+    if (inserts.empty()) break;
+    insert_at(fit, inserts);
+    refit(channels, fit, 0, layout.key_count() - 1, false);
+  }
+}
+
+// Inserts keys where the residual is not noise: where its mean over a short window is further
+// from zero than `bias_sigmas` standard errors of that mean. The fewest keys within a loose
+// tolerance may cut corners of the motion; this puts back what the jitter cannot explain.
+void insert_until_unbiased(std::span<const ChannelTarget> channels, GroupFit& fit,
+                           const SelectionOptions& options) {
+  const KeyLayout& layout = fit.layout;
+  const int window = std::max(3, options.bias_window);
+  std::vector<double> curve;
+  for (int round = 0; round < 50; ++round) {
+    const int frames = layout.frames.back() + 1;
+    std::vector<double> worst(frames, 0.0);  // bias in standard errors, per frame
+    curve.resize(frames);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, curve);
+      const double jitter = channels[c].jitter;
+      if (!(jitter > 0)) continue;
+      const double standard_error = jitter / std::sqrt(static_cast<double>(window));
+      double sum = 0;
+      for (int f = 0; f < frames; ++f) {
+        sum += channels[c].data[f] - curve[f];
+        if (f >= window) sum -= channels[c].data[f - window] - curve[f - window];
+        if (f + 1 >= window) {
+          const int centre = f - window / 2;
+          worst[centre] = std::max(worst[centre], std::abs(sum / window) / standard_error);
+        }
+      }
+    }
+    std::vector<int> inserts;
+    for (int k = 0; k + 1 < layout.key_count(); ++k) {
+      const int a = layout.frames[k];
+      const int b = layout.frames[k + 1];
+      if (b - a < 4 || fit.hold[k]) continue;
+      const auto at = std::max_element(worst.begin() + a + 2, worst.begin() + b - 1);
+      if (*at > options.bias_sigmas) inserts.push_back(static_cast<int>(at - worst.begin()));
+    }
+    if (inserts.empty()) break;
+    insert_at(fit, inserts);
+    refit(channels, fit, 0, layout.key_count() - 1, false);
+    insert_until_within(channels, fit);
+  }
+}
+
 GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int frame_count,
                                const SelectionOptions& options, double margin) {
   GroupFit fit;
@@ -345,27 +421,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
   }
   refit(channels, fit, 0, layout.key_count() - 1, false);
 
-  // Insert keys at the worst frame of each segment that breaks the bound, refit, repeat.
-  for (int round = 0; round < 10000; ++round) {
-    std::vector<int> inserts;
-    for (int k = 0; k + 1 < layout.key_count(); ++k) {
-      int frame = -1;
-      if (worst_ratio(channels, fit, k, k + 1, &frame) <= 1.0) continue;
-      const int a = layout.frames[k];
-      const int b = layout.frames[k + 1];
-      if (b - a < 2) continue;  // both frames are keys already: nothing to insert
-      if (frame <= a || frame >= b) frame = (a + b) / 2;
-      inserts.push_back(frame);
-    }
-    if (inserts.empty()) break;
-    for (int frame : inserts) {
-      const int position =
-          static_cast<int>(std::lower_bound(layout.frames.begin(), layout.frames.end(), frame) -
-                           layout.frames.begin());
-      insert_key(fit, position, frame);
-    }
-    refit(channels, fit, 0, layout.key_count() - 1, false);
-  }
+  insert_until_within(channels, fit);
 
   // Remove keys one at a time where a local refit keeps the bound.
   for (int pass = 0; pass < 4; ++pass) {
@@ -408,6 +464,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
   GroupFit global = fit;
   refit(channels, global, 0, layout.key_count() - 1, false);
   if (worst_ratio(channels, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
+  if (options.bias_sigmas > 0) insert_until_unbiased(channels, fit, options);
   return fit;
 }
 

@@ -26,6 +26,11 @@ struct SelectionOptions {
   double greedy_margin = 1.0;
   // Still spans at least this long become holds: two keys of equal value and zero slope.
   int min_hold_frames = 8;
+  // When positive, keys are added where the mean residual over `bias_window` frames is more
+  // than this many of its standard errors (from the jitter) away from zero: the residual must
+  // look like noise, not like motion the curve missed. 0 = off. Default 0.
+  double bias_sigmas = 0.0;
+  int bias_window = 9;
 };
 
 struct GroupFit {

@@ -57,8 +57,9 @@ Status validate(const ToleranceOptions& options) {
   if (options.lowpass_order < 1 || options.lowpass_order > 8) {
     return Error{fmt::format("the low-pass order must be 1 to 8, got {}", options.lowpass_order)};
   }
-  if (!(options.auto_tolerance_jitter > 0))
+  if (options.auto_tolerance_jitter && !(*options.auto_tolerance_jitter > 0)) {
     return Error{"the automatic tolerance factor must be positive"};
+  }
   return {};
 }
 
@@ -142,6 +143,10 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
 
   // Tolerances: the user's, or a multiple of each channel's jitter.
   std::vector<double> tolerance(channels);
+  // Gaussian noise of deviation s reaches about sqrt(2 ln N) s somewhere in N frames; a
+  // tolerance below that would spend keys on the largest noise samples.
+  const double automatic =
+      options.auto_tolerance_jitter.value_or(std::sqrt(2 * std::log(std::max(frames, 2))) + 0.5);
   const Kernel slope_kernel = derivative_kernel(gaussian_kernel(2.0));
   std::vector<std::vector<double>> slope_prior(channels);
   for (int c = 0; c < channels; ++c) {
@@ -152,7 +157,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
     const std::optional<double>& given =
         rotation ? options.rotation_tolerance : options.translation_tolerance;
     const double floor = rotation ? options.auto_rotation_floor : options.auto_translation_floor;
-    tolerance[c] = given ? *given : std::max(floor, options.auto_tolerance_jitter * jitter);
+    tolerance[c] = given ? *given : std::max(floor, automatic * jitter);
     slope_prior[c] = filter(slope_kernel, values);
   }
   // A joint tolerance splits into channel tolerances by each joint's reach; they are
@@ -179,7 +184,16 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   const std::vector<std::vector<int>> groups = key_groups(target, options.keys);
   fit::SelectionOptions selection;
   selection.weighted = options.curve == CurveModel::weighted;
-  selection.min_hold_frames = std::max(8, static_cast<int>(std::lround(0.1 / target.frame_time)));
+  // A hold is a still span of a quarter second or more.
+  selection.min_hold_frames = std::max(8, static_cast<int>(std::lround(0.25 / target.frame_time)));
+  // With an automatic tolerance the aim is the clean motion: the residual must also look
+  // like noise.
+  const bool automatic_rotation = !options.rotation_tolerance && !options.joint_tolerance;
+  const bool automatic_translation = !options.translation_tolerance && !options.joint_tolerance;
+  if (automatic_rotation && automatic_translation) {
+    selection.bias_sigmas = 3.0;
+    selection.bias_window = std::max(5, static_cast<int>(std::lround(0.075 / target.frame_time)));
+  }
   std::vector<fit::GroupFit> fits(groups.size());
   auto fit_groups = [&](const std::vector<int>& which) {
     parallel_for(static_cast<int>(which.size()), options.threads, [&](int i) {

@@ -238,12 +238,12 @@ Command add_reduce_command(CLI::App& app) {
   fitting
       ->add_option("--rotation-tolerance", tolerance.rotation_tolerance,
                    "Largest difference allowed at every frame on rotation channels, in degrees "
-                   "[automatic: 3 x the channel's jitter, at least 0.05]")
+                   "[automatic: about 4.5 x the channel's jitter, at least 0.05]")
       ->check(positive);
   fitting
       ->add_option("--translation-tolerance", tolerance.translation_tolerance,
                    "Largest difference allowed at every frame on translation channels, in "
-                   "length units [automatic: 3 x the channel's jitter, at least 0.01]")
+                   "length units [automatic: about 4.5 x the channel's jitter, at least 0.01]")
       ->check(positive);
   fitting
       ->add_option("--joint-tolerance", tolerance.joint_tolerance,

@@ -38,8 +38,10 @@ struct ToleranceOptions {
   // the fitted curves and from the data, in length units. Unset: not used.
   std::optional<double> joint_tolerance;
   // The automatic tolerance of a channel is this many times its estimated jitter deviation,
-  // so the curve passes through the noise band instead of following it. Default 3.
-  double auto_tolerance_jitter = 3.0;
+  // so the curve passes through the noise band instead of following it. Unset:
+  // sqrt(2 ln N) + 0.5 for N frames (4.3 at 1200 frames), just above the largest excursion
+  // that Gaussian noise reaches in N frames, so no key is spent on a noise sample.
+  std::optional<double> auto_tolerance_jitter;
   // Lower bounds of the automatic tolerance, in degrees and length units, for clean data
   // whose jitter is below the file's number precision. Defaults 0.05 and 0.01.
   double auto_rotation_floor = 0.05;

@@ -1,0 +1,276 @@
+#include "keyfit/fit/tolerance_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "keyfit/io/bvh.h"
+#include "keyfit/io/keys_json.h"
+#include "keyfit/kinematics.h"
+#include "keyfit/rotation.h"
+#include "test_support.h"
+
+namespace keyfit {
+namespace {
+
+// An evaluator written apart from the library's: bisection on the frame part of each
+// segment's Bezier form, then the value part at that parameter.
+double independent_value(const std::vector<Key>& keys, double frame) {
+  if (frame <= keys.front().frame) return keys.front().value;
+  if (frame >= keys.back().frame) return keys.back().value;
+  std::size_t k = 0;
+  while (keys[k + 1].frame < frame) ++k;
+  const Key& a = keys[k];
+  const Key& b = keys[k + 1];
+  const double x[4] = {a.frame, a.frame + a.out.frame / 3, b.frame - b.in.frame / 3, b.frame};
+  const double y[4] = {a.value, a.value + a.out.value / 3, b.value - b.in.value / 3, b.value};
+  auto bezier = [](const double* p, double u) {
+    const double v = 1 - u;
+    return v * v * v * p[0] + 3 * v * v * u * p[1] + 3 * v * u * u * p[2] + u * u * u * p[3];
+  };
+  double lo = 0;
+  double hi = 1;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (bezier(x, mid) < frame ? lo : hi) = mid;
+  }
+  return bezier(y, 0.5 * (lo + hi));
+}
+
+Clip one_channel_clip(const std::vector<double>& values, double fps = 120) {
+  Clip clip;
+  clip.skeleton.joints.push_back(
+      {"root",
+       -1,
+       {0, 0, 0},
+       {ChannelType::z_rotation, ChannelType::x_rotation, ChannelType::y_rotation}});
+  finalize_skeleton(clip.skeleton);
+  clip.frame_time = 1 / fps;
+  clip.frame_count = static_cast<int>(values.size());
+  for (int c = 0; c < 3; ++c) clip.samples.insert(clip.samples.end(), values.begin(), values.end());
+  return clip;
+}
+
+// Every channel of `fit` within its tolerance at every frame of `input`, checked on the key
+// file as written, read back and evaluated independently; rotations modulo 360.
+void expect_within_tolerance(const Clip& input, const ToleranceFit& fit, const std::string& what) {
+  ASSERT_TRUE(validate_keyed_clip(fit.keyed).ok()) << what;
+  Result<KeyedClip> keys = keys_json::parse(keys_json::format(fit.keyed), what, input.skeleton);
+  ASSERT_TRUE(keys.ok()) << keys.error().message;
+  for (int c = 0; c < input.channel_count(); ++c) {
+    const double tolerance = fit.channels[c].tolerance;
+    const bool rotation = input.channel_kind(c) == ChannelKind::rotation;
+    for (int f = 0; f < input.frame_count; ++f) {
+      const double curve = independent_value(keys->channels[c].keys, f);
+      const double target = fit.target.channel(c)[f];
+      ASSERT_LE(std::abs(curve - target), tolerance * (1 + 1e-9) + 1e-9)
+          << what << " " << input.channel_label(c) << " frame " << f;
+      if (rotation && !input.samples.empty()) {  // the same, against the file's own angles
+        ASSERT_LE(std::abs(angle_difference(curve, input.channel(c)[f])),
+                  tolerance * (1 + 1e-9) + 1e-9);
+      }
+    }
+  }
+}
+
+TEST(ToleranceFit, BoundHoldsOnEveryFileAndKeyMode) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
+    Result<Clip> clip = bvh::read_file(path);
+    ASSERT_TRUE(clip.ok()) << clip.error().message;
+    for (KeySharing keys : {KeySharing::channel, KeySharing::joint, KeySharing::pose}) {
+      ToleranceOptions options;
+      options.keys = keys;
+      options.rotation_tolerance = 0.5;
+      options.translation_tolerance = 0.5;
+      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+      ASSERT_TRUE(fit.ok()) << fit.error().message;
+      expect_within_tolerance(
+          *clip, *fit,
+          path.filename().string() + " keys " + std::to_string(static_cast<int>(keys)));
+    }
+  }
+}
+
+TEST(ToleranceFit, AutomaticToleranceAndHermiteCurvesHoldTheBound) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
+    Result<Clip> clip = bvh::read_file(path);
+    ASSERT_TRUE(clip.ok()) << clip.error().message;
+    ToleranceOptions options;
+    options.curve = CurveModel::hermite;
+    Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+    ASSERT_TRUE(fit.ok()) << fit.error().message;
+    expect_within_tolerance(*clip, *fit, path.filename().string());
+    // Hermite curves keep every time handle at a third of its interval.
+    for (const KeyedChannel& channel : fit->keyed.channels) {
+      for (std::size_t k = 0; k + 1 < channel.keys.size(); ++k) {
+        const double interval = channel.keys[k + 1].frame - channel.keys[k].frame;
+        ASSERT_DOUBLE_EQ(channel.keys[k].out.frame, interval);
+        ASSERT_DOUBLE_EQ(channel.keys[k + 1].in.frame, interval);
+      }
+    }
+  }
+}
+
+TEST(ToleranceFit, JointToleranceBoundsWorldPositions) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  for (const char* name : {"cmu_131_01.bvh", "bandai1_walk_normal_001.bvh"}) {
+    Result<Clip> clip = bvh::read_file(testing::mocap_dir("bvh") / name);
+    ASSERT_TRUE(clip.ok()) << clip.error().message;
+    ToleranceOptions options;
+    options.joint_tolerance = 0.5;
+    Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+    ASSERT_TRUE(fit.ok()) << fit.error().message;
+    const Clip fitted = sample_keyed_clip(fit->keyed);
+    std::vector<double> a;
+    std::vector<double> b;
+    std::vector<Eigen::Vector3d> pa;
+    std::vector<Eigen::Vector3d> pb;
+    double worst = 0;
+    for (int f = 0; f < clip->frame_count; ++f) {
+      gather_frame(*clip, f, a);
+      gather_frame(fitted, f, b);
+      joint_positions(clip->skeleton, a, pa);
+      joint_positions(clip->skeleton, b, pb);
+      for (std::size_t j = 0; j < pa.size(); ++j) worst = std::max(worst, (pa[j] - pb[j]).norm());
+    }
+    EXPECT_LE(worst, 0.5) << name;
+    EXPECT_NEAR(worst, fit->max_joint_error, 1e-9) << name;
+  }
+}
+
+TEST(ToleranceFit, ExactHermiteDataIsRecoveredWithItsKeys) {
+  // Keys every 30 frames, handles at a third: the data is exactly such a curve.
+  std::vector<Key> truth;
+  const double values[] = {0, 12, -3, 7, 1};
+  const double slopes[] = {0.2, 0, -0.4, 0.3, 0};
+  for (int k = 0; k < 5; ++k) {
+    truth.push_back({30.0 * k, values[k], {30, 30 * slopes[k]}, {30, 30 * slopes[k]}});
+  }
+  std::vector<double> data(121);
+  sample(truth, data);
+  ToleranceOptions options;
+  options.rotation_tolerance = 1e-6;
+  options.curve = CurveModel::hermite;
+  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+  ASSERT_TRUE(fit.ok());
+  const auto& keys = fit->keyed.channels[0].keys;
+  ASSERT_EQ(keys.size(), 5u);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(keys[k].frame, 30.0 * k);
+    EXPECT_NEAR(keys[k].value, values[k], 1e-6);
+    EXPECT_NEAR(keys[k].out.value / keys[k].out.frame, slopes[k], 1e-6);
+  }
+}
+
+TEST(ToleranceFit, JitterIsAveragedNotFollowed) {
+  std::mt19937_64 random(4);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  std::vector<double> clean(1200);
+  std::vector<double> noisy(1200);
+  for (int f = 0; f < 1200; ++f) {
+    clean[f] = 30 * std::sin(f * 2 * M_PI / 300) + 10 * std::sin(f * 2 * M_PI / 97);
+    noisy[f] = clean[f] + noise(random);
+  }
+  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(noisy), {});
+  ASSERT_TRUE(fit.ok());
+  const auto& keys = fit->keyed.channels[0].keys;
+  EXPECT_LT(keys.size(), 1200u / 10);  // fewer than 10% of the frames
+  EXPECT_NEAR(fit->channels[0].jitter, 0.3, 0.05);
+  double sum = 0;
+  for (int f = 0; f < 1200; ++f) {
+    const double d = evaluate(keys, f) - clean[f];
+    sum += d * d;
+  }
+  EXPECT_LT(std::sqrt(sum / 1200), 0.2);  // closer to the clean signal than the noise is
+}
+
+TEST(ToleranceFit, StillSpansStayExactlyStillWithoutOvershoot) {
+  std::mt19937_64 random(6);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<double> data(400);
+  for (int f = 0; f < 400; ++f) {
+    double v = 20;
+    if (f >= 100 && f < 200) v = 20 + 40 * (1 - std::cos((f - 100) * M_PI / 100)) / 2;
+    if (f >= 200 && f < 300) v = 60;
+    if (f >= 300) v = 60 - 0.3 * (f - 300);
+    data[f] = v + noise(random);
+  }
+  ToleranceOptions options;
+  options.rotation_tolerance = 0.3;
+  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+  ASSERT_TRUE(fit.ok());
+  const auto& keys = fit->keyed.channels[0].keys;
+  // The hold from frame 200 to 300 (give or take the blend) is one flat value, between frames.
+  const double held = evaluate(keys, 250);
+  for (double t = 205; t <= 295; t += 0.25) ASSERT_EQ(evaluate(keys, t), held) << t;
+  for (double t = 5; t <= 95; t += 0.25) ASSERT_EQ(evaluate(keys, t), evaluate(keys, 50)) << t;
+  // No overshoot into or out of the holds: never above the high hold or below the low one.
+  for (double t = 0; t <= 399; t += 0.1) {
+    ASSERT_LE(evaluate(keys, t), held + 1e-9) << t;
+    ASSERT_GE(evaluate(keys, t), evaluate(keys, 50) - 1e-9) << t;
+  }
+}
+
+TEST(ToleranceFit, PeaksKeepTheirHeight) {
+  std::vector<double> data(300);
+  for (int f = 0; f < 300; ++f) data[f] = 50 * std::exp(-0.5 * std::pow((f - 150) / 6.0, 2));
+  ToleranceOptions options;
+  options.rotation_tolerance = 0.5;
+  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+  ASSERT_TRUE(fit.ok());
+  double peak = 0;
+  for (double t = 140; t <= 160; t += 0.05)
+    peak = std::max(peak, evaluate(fit->keyed.channels[0].keys, t));
+  EXPECT_NEAR(peak, 50, 0.5);
+}
+
+TEST(ToleranceFit, SameBytesWhateverTheThreadCount) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  Result<Clip> clip = bvh::read_file(testing::mocap_dir("bvh") / "bandai1_kick_normal_001.bvh");
+  ASSERT_TRUE(clip.ok());
+  for (KeySharing keys : {KeySharing::channel, KeySharing::joint}) {
+    ToleranceOptions one;
+    one.keys = keys;
+    one.threads = 1;
+    ToleranceOptions two = one;
+    two.threads = 2;
+    Result<ToleranceFit> a = reduce_to_tolerance(*clip, one);
+    Result<ToleranceFit> b = reduce_to_tolerance(*clip, two);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(keys_json::format(a->keyed), keys_json::format(b->keyed));
+  }
+}
+
+TEST(ToleranceFit, RejectsImpossibleSettings) {
+  const Clip clip = one_channel_clip(std::vector<double>(10, 1.0));
+  ToleranceOptions options;
+  options.rotation_tolerance = -1;
+  Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+  ASSERT_FALSE(fit.ok());
+  EXPECT_EQ(fit.error().message, "the rotation tolerance must be a positive number, got -1");
+  options = {};
+  options.lowpass_hz = 100;  // above Nyquist at 120 fps
+  EXPECT_FALSE(reduce_to_tolerance(clip, options).ok());
+}
+
+TEST(ToleranceFit, ShortAndConstantClips) {
+  for (int frames : {1, 2, 3, 5}) {
+    std::vector<double> data(frames);
+    for (int f = 0; f < frames; ++f) data[f] = f * f;
+    ToleranceOptions options;
+    options.rotation_tolerance = 1e-9;
+    Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+    ASSERT_TRUE(fit.ok());
+    expect_within_tolerance(one_channel_clip(data), *fit, "short");
+  }
+  Result<ToleranceFit> flat =
+      reduce_to_tolerance(one_channel_clip(std::vector<double>(500, 3.0)), {});
+  ASSERT_TRUE(flat.ok());
+  EXPECT_EQ(flat->keyed.channels[0].keys.size(), 2u);
+}
+
+}  // namespace
+}  // namespace keyfit
