@@ -1,20 +1,33 @@
 #!/usr/bin/env bash
-# The main job on the built-in sample: install, build, generate the sample, and run keyfit on it.
+# The main job on the built-in sample: install, build, generate the sample, and reduce it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+echo "== building keyfit (Release) ..."
 bash scripts/build.sh >/dev/null
 out=keyfit-demo
 mkdir -p "$out"
+echo
 echo "== keyfit sample: a generated 10 s walk at 120 fps with capture-like jitter"
 ./build/keyfit sample "$out/walk.bvh"
 echo
-echo "== keyfit info"
-./build/keyfit info "$out/walk.bvh" | head -n 12
-echo "   ..."
+echo "== keyfit info (first lines)"
+./build/keyfit info "$out/walk.bvh" | head -n 9
 echo
-echo "== keyfit convert (a dense BVH copy)"
-./build/keyfit convert "$out/walk.bvh" "$out/walk-copy.bvh"
+echo "== keyfit reduce, default method: an automatic tolerance from each channel's jitter"
+./build/keyfit reduce "$out/walk.bvh" -o "$out/walk.keys.json" -o "$out/walk.reduced.bvh" --quiet
 echo
-echo "results are in $(pwd)/$out/"
-ls -l "$out"
+echo "== keyfit reduce, default method within 0.5 degrees and 0.5 units"
+./build/keyfit reduce "$out/walk.bvh" -o "$out/walk.tol05.keys.json" \
+  --rotation-tolerance 0.5 --translation-tolerance 0.5 --quiet
+echo
+echo "== keyfit reduce --method paper (Önder et al. 2006)"
+./build/keyfit reduce "$out/walk.bvh" --method paper -o "$out/walk.paper.keys.json" \
+  -o "$out/walk.paper.bvh" --quiet
+echo
+echo "Results are in $(pwd)/$out/:"
+echo "  walk.bvh                 the generated sample (input)"
+echo "  walk.keys.json           keys of the default method (keyfit.keys format, see README)"
+echo "  walk.reduced.bvh         those keys evaluated at every original frame"
+echo "  walk.tol05.keys.json     keys within 0.5 degrees / 0.5 units"
+echo "  walk.paper.keys.json     keys of the paper's method, and walk.paper.bvh its curves"

@@ -66,6 +66,18 @@ Reduction run_paper(const Clip& clip, const ReduceOptions& options) {
   const double samples = static_cast<double>(clip.channel_count()) * clip.frame_count;
   reduction.notes.push_back(
       fmt::format("initial keys:  {} ({:.2f}% of samples)", initial, 100.0 * initial / samples));
+  int most = 0;
+  long long iterations = 0;
+  for (const PaperChannelFit& channel : fit.channels) {
+    most = std::max(most, channel.iterations);
+    iterations += channel.iterations;
+  }
+  reduction.notes.push_back(
+      fmt::format("iterations:    {:.1f} per channel on average, {} at most",
+                  fit.channels.empty()
+                      ? 0.0
+                      : static_cast<double>(iterations) / static_cast<double>(fit.channels.size()),
+                  most));
   return reduction;
 }
 
