@@ -9,7 +9,9 @@
 // Every clip is read with bvh::read_file and unwrapped (unwrap_rotations). A tolerance T is a
 // bound in degrees on rotation channels and T file units on translation channels. Errors are
 // keyfit::keyed_error (metrics.h): the curves sampled at every frame against the unwrapped
-// input, rotations modulo 360.
+// input, rotations modulo 360. "joint max" is the world-space error of every joint and end site
+// by forward kinematics (baselines::max_joint_error), in length units: it does not depend on
+// how a method parametrises rotations, which matters for Blender (below).
 //
 // Methods:
 //   default  reduce_to_tolerance with rotation_tolerance = translation_tolerance = T. Printed
@@ -23,14 +25,18 @@
 //   blender  read from --blender-results DIR, the JSON files bench/run_blender.sh writes (one
 //            per file and tolerance, matched by the "file" and "error" fields in them); the
 //            curves Blender decimated, mapped back into the file's channels by the script,
-//            are measured by the same code as every other method. Skipped with a note when no
-//            result exists.
+//            are measured by the same code as every other method. Blender decimates its own
+//            channels (each rotation re-expressed in the bone's rest frame), where it keeps
+//            the margin, as the note shows; in the file's channels the error can be far larger
+//            near gimbal lock of the file's Euler order, while the joint error stays small.
+//            Skipped with a note when no result exists. Its seconds are the decimate step only.
 //
 // --pose: for K = 5%, 10% and 15% of the frames, Salient Poses (baselines.h, exactly K keys,
 // minimax chord error of the joint positions) against reduce_to_tolerance with keys = pose.
 // keyfit's pose mode takes a world-space joint tolerance, not a key count, so the tolerance is
 // found by bisection: the smallest joint tolerance (to 1%, at most 14 fits) whose key count is
-// at most K. Both are then measured the same way: max world-space joint error (every joint and
+// at most K, and of the fits tried with at most K keys the one of lowest error is reported.
+// Both are then measured the same way: max world-space joint error (every joint and
 // end site, every frame) of the sampled curves against the data (max_joint_error).
 #include <fmt/format.h>
 
@@ -337,7 +343,8 @@ struct PoseFit {
   std::string note;
 };
 
-// The smallest joint tolerance (to 1%) for which keyfit's pose mode uses at most `keys` keys.
+// Bisection for the smallest joint tolerance (to 1%, at most 14 fits) for which keyfit's pose
+// mode uses at most `keys` key frames; returns the fit of lowest error among those tried.
 PoseFit keyfit_pose_at_most(const Clip& raw, const Clip& clip, int keys, double start_tolerance,
                             int threads) {
   PoseFit best;
@@ -354,11 +361,15 @@ PoseFit keyfit_pose_at_most(const Clip& raw, const Clip& clip, int keys, double 
     }
     return std::pair{distinct_key_frames(fit->keyed), std::move(fit->keyed)};
   };
+  // Key counts are not monotonic in the tolerance: of all fits with few enough keys, keep the
+  // one of lowest measured error.
   const auto accept = [&](double tolerance, int count, const KeyedClip& keyed) {
+    const double error = baselines::max_joint_error(clip, sample_keyed_clip(keyed));
+    if (best.ok && error >= best.error) return;
     best.ok = true;
     best.keys = count;
     best.tolerance = tolerance;
-    best.error = baselines::max_joint_error(clip, sample_keyed_clip(keyed));
+    best.error = error;
   };
   // Bracket: lo uses more than `keys` keys, hi at most `keys`.
   double lo = 0.0;
