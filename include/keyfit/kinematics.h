@@ -1,0 +1,47 @@
+// Forward kinematics: where the joints of a skeleton are in the world at one frame.
+//
+// BVH convention, as Blender and bvh11 read it: a joint's local transform is
+// translate(offset + its position channels) * rotate(its rotation channels), with the rotation
+// R = R_first * R_second * R_third in the order the channels are listed, and
+// world = parent_world * local. Angles are in degrees, positions in the clip's length units.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <span>
+#include <vector>
+
+#include "keyfit/clip.h"
+
+namespace keyfit {
+
+// degrees_by_axis is indexed by axis (0 = x, 1 = y, 2 = z), not by position in `order`.
+Eigen::Matrix3d euler_to_matrix(const RotationOrder& order,
+                                const std::array<double, 3>& degrees_by_axis);
+
+// The inverse of euler_to_matrix for a proper rotation: angles by axis, in degrees, with the
+// middle axis of `order` in [-90, 90] and the other two in (-180, 180]. At gimbal lock (middle
+// angle +-90) the last axis of `order` gets 0.
+std::array<double, 3> matrix_to_euler(const RotationOrder& order, const Eigen::Matrix3d& rotation);
+
+struct JointTransform {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // joint frame to world
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // world position, length units
+};
+
+// One frame's channel values, indexed by clip channel index: frame_values[c] is channel c.
+// This form lets callers run FK on values that are not stored in a Clip (fitted curves).
+// frame_values.size() must be at least skeleton.channel_count(). `world` is resized to one
+// entry per joint, end sites included, in skeleton order.
+void joint_transforms(const Skeleton& skeleton, std::span<const double> frame_values,
+                      std::vector<JointTransform>& world);
+void joint_positions(const Skeleton& skeleton, std::span<const double> frame_values,
+                     std::vector<Eigen::Vector3d>& world);
+
+// Copies the samples of one frame (0 <= frame < clip.frame_count) into values, one per channel.
+void gather_frame(const Clip& clip, int frame, std::vector<double>& values);
+
+// The same, reading the frame from the clip.
+void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& world);
+
+}  // namespace keyfit

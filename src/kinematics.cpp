@@ -1,0 +1,123 @@
+#include "keyfit/kinematics.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace keyfit {
+namespace {
+
+constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
+
+Eigen::Matrix3d axis_rotation(int axis, double degrees) {
+  const double radians = degrees * kRadiansPerDegree;
+  const double c = std::cos(radians);
+  const double s = std::sin(radians);
+  Eigen::Matrix3d r;
+  switch (axis) {
+    case 0:
+      r << 1, 0, 0, 0, c, -s, 0, s, c;
+      break;
+    case 1:
+      r << c, 0, s, 0, 1, 0, -s, 0, c;
+      break;
+    default:
+      r << c, -s, 0, s, c, 0, 0, 0, 1;
+      break;
+  }
+  return r;
+}
+
+}  // namespace
+
+Eigen::Matrix3d euler_to_matrix(const RotationOrder& order,
+                                const std::array<double, 3>& degrees_by_axis) {
+  return axis_rotation(order[0], degrees_by_axis[order[0]]) *
+         axis_rotation(order[1], degrees_by_axis[order[1]]) *
+         axis_rotation(order[2], degrees_by_axis[order[2]]);
+}
+
+std::array<double, 3> matrix_to_euler(const RotationOrder& order, const Eigen::Matrix3d& rotation) {
+  const int i = order[0];
+  const int j = order[1];
+  const int k = order[2];
+  // For a cyclic order (XYZ, YZX, ZXY) R(i,k) = sin(b); the other three orders flip signs.
+  const double s = (j - i + 3) % 3 == 1 ? 1.0 : -1.0;
+  const auto& r = rotation;
+  const double sin_b = std::clamp(s * r(i, k), -1.0, 1.0);
+  double a = 0.0;
+  double b = std::asin(sin_b);
+  double c = 0.0;
+  if (std::abs(sin_b) < 1.0 - 1e-12) {
+    a = std::atan2(-s * r(j, k), r(k, k));
+    c = std::atan2(-s * r(i, j), r(i, i));
+  } else {
+    // Gimbal lock: only a +- c is defined; put it all on the first axis.
+    a = std::atan2(s * r(k, j), r(j, j));
+  }
+  std::array<double, 3> degrees{};
+  degrees[i] = a / kRadiansPerDegree;
+  degrees[j] = b / kRadiansPerDegree;
+  degrees[k] = c / kRadiansPerDegree;
+  return degrees;
+}
+
+void joint_transforms(const Skeleton& skeleton, std::span<const double> frame_values,
+                      std::vector<JointTransform>& world) {
+  assert(frame_values.size() >= static_cast<std::size_t>(skeleton.channel_count()));
+  const auto& joints = skeleton.joints;
+  world.resize(joints.size());
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const Joint& joint = joints[j];
+    Eigen::Vector3d translation(joint.offset[0], joint.offset[1], joint.offset[2]);
+    std::array<double, 3> degrees{};
+    bool rotates = false;
+    for (std::size_t n = 0; n < joint.channels.size(); ++n) {
+      const ChannelType type = joint.channels[n];
+      const double value = frame_values[static_cast<std::size_t>(joint.channel_offset) + n];
+      if (kind_of(type) == ChannelKind::translation) {
+        translation[axis_of(type)] += value;
+      } else {
+        degrees[static_cast<std::size_t>(axis_of(type))] = value;
+        rotates = true;
+      }
+    }
+    const Eigen::Matrix3d local =
+        rotates ? euler_to_matrix(joint.rotation_order, degrees) : Eigen::Matrix3d::Identity();
+    JointTransform& out = world[j];
+    if (joint.parent < 0) {
+      out.rotation = local;
+      out.position = translation;
+    } else {
+      const JointTransform& parent = world[static_cast<std::size_t>(joint.parent)];
+      out.position = parent.position + parent.rotation * translation;
+      out.rotation = parent.rotation * local;
+    }
+  }
+}
+
+void joint_positions(const Skeleton& skeleton, std::span<const double> frame_values,
+                     std::vector<Eigen::Vector3d>& world) {
+  std::vector<JointTransform> transforms;
+  joint_transforms(skeleton, frame_values, transforms);
+  world.resize(transforms.size());
+  for (std::size_t j = 0; j < transforms.size(); ++j) world[j] = transforms[j].position;
+}
+
+void gather_frame(const Clip& clip, int frame, std::vector<double>& values) {
+  assert(frame >= 0 && frame < clip.frame_count);
+  const int channels = clip.channel_count();
+  values.resize(static_cast<std::size_t>(channels));
+  for (int c = 0; c < channels; ++c) {
+    values[static_cast<std::size_t>(c)] = clip.channel(c)[static_cast<std::size_t>(frame)];
+  }
+}
+
+void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& world) {
+  std::vector<double> values;
+  gather_frame(clip, frame, values);
+  joint_positions(clip.skeleton, values, world);
+}
+
+}  // namespace keyfit
