@@ -21,7 +21,7 @@ void PaperSegmentCosts(benchmark::State& state, bool fast) {
   // Four keys; the middle segment is searched, so both of its keys move in all 8 components.
   std::vector<double> values(3 * length + 1);
   for (std::size_t f = 0; f < values.size(); ++f)
-    values[f] = 10 * std::sin(f * 0.1) + noise(random);
+    values[f] = 10 * std::sin(static_cast<double>(f) * 0.1) + noise(random);
   std::vector<Key> keys;
   for (int k = 0; k < 4; ++k) {
     const double slope = std::cos(k * length * 0.1);

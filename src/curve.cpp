@@ -12,9 +12,11 @@ std::array<double, 4> hermite_basis(double u) {
 }
 
 Vec2 HermiteSegment::at(double u) const {
+  // Written as p0 + h01 (p1 - p0) + ... (h00 = 1 - h01): a flat segment (p0 = p1, zero
+  // tangents) then evaluates to exactly p0, so a hold stays exactly still.
   const auto h = hermite_basis(u);
-  return {h[0] * p0.frame + h[1] * p1.frame + h[2] * t0.frame + h[3] * t1.frame,
-          h[0] * p0.value + h[1] * p1.value + h[2] * t0.value + h[3] * t1.value};
+  return {p0.frame + h[1] * (p1.frame - p0.frame) + h[2] * t0.frame + h[3] * t1.frame,
+          p0.value + h[1] * (p1.value - p0.value) + h[2] * t0.value + h[3] * t1.value};
 }
 
 BezierSegment BezierSegment::from_hermite(const HermiteSegment& s) {

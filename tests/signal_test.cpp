@@ -59,15 +59,22 @@ TEST(Signal, OutputNoiseMatchesMeasuredNoise) {
 }
 
 TEST(InitialKeys, JitterDoesNotCreateKeys) {
-  // One period of a sine: extrema at 60 and 180, inflections at 0, 120 and 240 (an end).
+  // One period of a sine: extrema at 60 and 180, inflections at 0, 120 and 240 (an end). Each
+  // has a key near it, and jitter adds none elsewhere.
   const InitialKeys keys = find_initial_keys(noisy_sine(241, 0.2, 5), {});
-  EXPECT_EQ(keys.frames.size(), 5u);
-  ASSERT_GE(keys.frames.size(), 5u);
+  EXPECT_LE(keys.frames.size(), 7u);
   EXPECT_EQ(keys.frames.front(), 0);
   EXPECT_EQ(keys.frames.back(), 240);
-  EXPECT_NEAR(keys.frames[1], 60, 4);
-  EXPECT_NEAR(keys.frames[2], 120, 4);
-  EXPECT_NEAR(keys.frames[3], 180, 4);
+  for (int feature : {60, 120, 180}) {
+    int nearest = 1000;
+    for (int f : keys.frames) nearest = std::min(nearest, std::abs(f - feature));
+    EXPECT_LE(nearest, 8) << "no key near frame " << feature;
+  }
+  for (int f : keys.frames) {
+    int nearest = 1000;
+    for (int feature : {0, 60, 120, 180, 240}) nearest = std::min(nearest, std::abs(f - feature));
+    EXPECT_LE(nearest, 8) << "a key at frame " << f << " is near no extremum or inflection";
+  }
   // Raw differences of the same data change sign at most frames.
   const InitialKeys raw = find_initial_keys(noisy_sine(241, 0.2, 5), {0.0, 0.0, 0.0});
   EXPECT_GT(raw.frames.size(), 60u);

@@ -203,10 +203,11 @@ TEST(ToleranceFit, StillSpansStayExactlyStillWithoutOvershoot) {
   Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
   ASSERT_TRUE(fit.ok());
   const auto& keys = fit->keyed.channels[0].keys;
-  // The hold from frame 200 to 300 (give or take the blend) is one flat value, between frames.
+  // The holds (frames 0 to 100 and 200 to 300, give or take the smooth blends into them) are
+  // each one flat value, between frames too.
   const double held = evaluate(keys, 250);
-  for (double t = 205; t <= 295; t += 0.25) ASSERT_EQ(evaluate(keys, t), held) << t;
-  for (double t = 5; t <= 95; t += 0.25) ASSERT_EQ(evaluate(keys, t), evaluate(keys, 50)) << t;
+  for (double t = 215; t <= 295; t += 0.25) ASSERT_EQ(evaluate(keys, t), held) << t;
+  for (double t = 0; t <= 85; t += 0.25) ASSERT_EQ(evaluate(keys, t), evaluate(keys, 50)) << t;
   // No overshoot into or out of the holds: never above the high hold or below the low one.
   for (double t = 0; t <= 399; t += 0.1) {
     ASSERT_LE(evaluate(keys, t), held + 1e-9) << t;

@@ -190,8 +190,9 @@ void evaluate_layout(const KeyLayout& layout, const KeyValues& values, int first
     const int end = k + 1 == last_key ? b : b - 1;
     for (int f = a; f <= end; ++f) {
       const auto c = coefficients(layout, k, segment_parameter(layout, k, f));
-      out[f - base] = c[0] * values.value[k] + c[1] * values.slope_out[k] +
-                      c[2] * values.value[k + 1] + c[3] * values.slope_in[k + 1];
+      // As curve.h evaluates it, so that a flat segment is exactly flat.
+      out[f - base] = values.value[k] + c[2] * (values.value[k + 1] - values.value[k]) +
+                      c[1] * values.slope_out[k] + c[3] * values.slope_in[k + 1];
     }
   }
 }

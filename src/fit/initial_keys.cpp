@@ -17,9 +17,11 @@ double rms(const std::vector<double>& values) {
 // Appends the frames where `derivative` is zero. Zero is a band [-band, band] around it, the
 // derivative's noise: a crossing from one side of the band to the other gives a key at the
 // frame of smallest magnitude in between; a stay of `min_run` frames or more inside the
-// band is a span where the derivative is zero throughout, keyed at both of its ends.
+// band, over which `is_span` confirms the signal is still (or straight), is a span where the
+// derivative is zero throughout, keyed at both of its ends.
+template <typename SpanTest>
 void add_zeros(const std::vector<double>& derivative, double band, int min_run,
-               std::vector<int>& keys) {
+               const SpanTest& is_span, std::vector<int>& keys) {
   const int n = static_cast<int>(derivative.size());
   int last_sign = 0;
   int last_outside = -1;
@@ -28,7 +30,7 @@ void add_zeros(const std::vector<double>& derivative, double band, int min_run,
     const int sign = i == n ? 2 : (d > band ? 1 : (d < -band ? -1 : 0));
     if (sign == 0) continue;
     const int run_first = last_outside + 1;  // the frames inside the band: [run_first, i)
-    if (i - run_first >= min_run) {
+    if (i - run_first >= min_run && is_span(run_first, i - 1)) {
       if (run_first > 0) keys.push_back(run_first);
       if (i < n) keys.push_back(i - 1);
     } else if (last_sign != 0 && sign != 2 && sign != last_sign) {
@@ -51,20 +53,29 @@ InitialKeys find_initial_keys(std::span<const double> values, const InitialKeyOp
   result.jitter = estimate_jitter(values);
   if (n == 0) return result;
 
-  double scale = options.smoothing_frames.value_or(0.0);
-  if (!options.smoothing_frames) {
+  // Each derivative at its own scale: the smallest at which its noise is at most 10% of its
+  // RMS (the second derivative needs more smoothing than the first).
+  auto automatic_scale = [&](auto make_kernel) {
     static constexpr double kScales[] = {0, 1, 1.5, 2, 3, 4, 6, 8, 12, 16};
+    double chosen = kScales[0];
     for (double candidate : kScales) {
-      scale = candidate;
-      const Kernel derivative = derivative_kernel(gaussian_kernel(candidate));
-      const double noise = output_noise(derivative, result.jitter);
-      if (noise <= 0.1 * rms(filter(derivative, values))) break;
+      chosen = candidate;
+      const Kernel kernel = make_kernel(gaussian_kernel(candidate));
+      if (output_noise(kernel, result.jitter) <= 0.1 * rms(filter(kernel, values))) break;
     }
-  }
+    return chosen;
+  };
+  const double scale = options.smoothing_frames
+                           ? *options.smoothing_frames
+                           : automatic_scale([](const Kernel& k) { return derivative_kernel(k); });
+  const double curvature_scale =
+      options.smoothing_frames
+          ? *options.smoothing_frames
+          : automatic_scale([](const Kernel& k) { return second_derivative_kernel(k); });
   result.smoothing_frames = scale;
   const Kernel smoothing = gaussian_kernel(scale);
   const Kernel first = derivative_kernel(smoothing);
-  const Kernel second = second_derivative_kernel(smoothing);
+  const Kernel second = second_derivative_kernel(gaussian_kernel(curvature_scale));
   result.smoothed = filter(smoothing, values);
   result.slope = filter(first, values);
   const std::vector<double> curvature = filter(second, values);
@@ -72,10 +83,29 @@ InitialKeys find_initial_keys(std::span<const double> values, const InitialKeyOp
   std::vector<int>& keys = result.frames;
   keys.push_back(0);
   keys.push_back(n - 1);
-  // A zero that lasts longer than the smoothing blurs is a span of its own.
-  const int min_run = std::max(4, static_cast<int>(std::ceil(4 * scale)));
-  add_zeros(result.slope, options.hysteresis * output_noise(first, result.jitter), min_run, keys);
-  add_zeros(curvature, options.hysteresis * output_noise(second, result.jitter), min_run, keys);
+  // A zero that lasts longer than the smoothing blurs, and longer than the brief pause at an
+  // extremum (12 frames, 0.1 s at 120 fps), is a span of its own.
+  const int min_run = std::max(12, static_cast<int>(std::ceil(4 * scale)));
+  // A span where the slope is zero must also be still: the smoothed signal moves less than two
+  // jitter deviations (the slow turn at an extremum moves more). One where the curvature is
+  // zero must be straight: within two deviations of its chord.
+  const std::vector<double>& smooth = result.smoothed;
+  const double still = 2 * result.jitter;
+  auto is_still = [&](int a, int b) {
+    const auto [lo, hi] = std::minmax_element(smooth.begin() + a, smooth.begin() + b + 1);
+    return *hi - *lo <= still;
+  };
+  auto is_straight = [&](int a, int b) {
+    for (int f = a; f <= b; ++f) {
+      const double chord = smooth[a] + (smooth[b] - smooth[a]) * (f - a) / std::max(1, b - a);
+      if (std::abs(smooth[f] - chord) > still) return false;
+    }
+    return true;
+  };
+  add_zeros(result.slope, options.hysteresis * output_noise(first, result.jitter), min_run,
+            is_still, keys);
+  add_zeros(curvature, options.hysteresis * output_noise(second, result.jitter), min_run,
+            is_straight, keys);
   if (options.jump_ratio > 0) {
     for (int jump : find_jumps(values, options.jump_ratio, result.jitter, 0.0)) {
       keys.push_back(jump);

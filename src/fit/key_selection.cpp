@@ -96,7 +96,8 @@ int farthest_reach(std::span<const ChannelTarget> channels, int a, int limit, do
 
 // Still spans of every channel: [first, last] pairs, at least min_frames long. A span is
 // still when the channel's smoothed signal stays within the smaller of its tolerance and
-// 1.5 jitter deviations (so slow motion near an extremum is not mistaken for a hold), and
+// three jitter deviations (with holds of a quarter second or more, slow motion near an
+// extremum moves more than that, so it is not mistaken for a hold), and
 // its raw samples stay within 90% of the tolerance of their mid-range, which the hold keys
 // then take as their value.
 std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> channels, int frames,
@@ -104,14 +105,14 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
   std::vector<std::vector<double>> smooth;
   const Kernel kernel = gaussian_kernel(2.0);
   for (const ChannelTarget& channel : channels) smooth.push_back(filter(kernel, channel.data));
-  auto still = [&](int first, int last) {
+  auto still = [&](int first, int last, double jitters) {
     for (std::size_t c = 0; c < channels.size(); ++c) {
       const auto raw = channels[c].data.subspan(first, last - first + 1);
       const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
       if (*hi - *lo > 1.8 * channels[c].tolerance) return false;
       const auto [slo, shi] =
           std::minmax_element(smooth[c].begin() + first, smooth[c].begin() + last + 1);
-      const double band = std::min(channels[c].tolerance, 1.5 * channels[c].jitter + 1e-12);
+      const double band = std::min(channels[c].tolerance, jitters * channels[c].jitter + 1e-12);
       if (*shi - *slo > band) return false;
     }
     return true;
@@ -119,12 +120,14 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
   std::vector<std::array<int, 2>> spans;
   int start = 0;
   while (start + min_frames <= frames) {
-    if (!still(start, start + min_frames - 1)) {
+    if (!still(start, start + min_frames - 1, 3.0)) {
       ++start;
       continue;
     }
+    // Once found, a hold extends while its smoothed signal stays within six deviations, so
+    // that the drift of the smoothed noise over a long hold does not cut it in two.
     int end = start + min_frames - 1;
-    while (end + 1 < frames && still(start, end + 1)) ++end;
+    while (end + 1 < frames && still(start, end + 1, 6.0)) ++end;
     spans.push_back({start, end});
     start = end + 1;
   }

@@ -6,14 +6,18 @@
 namespace keyfit {
 
 double estimate_jitter(std::span<const double> values) {
-  if (values.size() < 3) return 0.0;
-  std::vector<double> second(values.size() - 2);
-  for (std::size_t i = 0; i + 2 < values.size(); ++i) {
-    second[i] = std::abs(values[i + 2] - 2 * values[i + 1] + values[i]);
+  if (values.size() < 5) return 0.0;
+  // Fourth differences: white noise of deviation s gives deviation sqrt(70) s, while smooth
+  // motion contributes about h^4 times its fourth derivative, negligible even at 30 fps, and
+  // a piecewise cubic contributes nothing inside its pieces.
+  std::vector<double> fourth(values.size() - 4);
+  for (std::size_t i = 0; i + 4 < values.size(); ++i) {
+    fourth[i] = std::abs(values[i + 4] - 4 * values[i + 3] + 6 * values[i + 2] - 4 * values[i + 1] +
+                         values[i]);
   }
-  const auto middle = second.begin() + static_cast<std::ptrdiff_t>(second.size() / 2);
-  std::nth_element(second.begin(), middle, second.end());
-  return 1.4826 * *middle / std::sqrt(6.0);
+  const auto middle = fourth.begin() + static_cast<std::ptrdiff_t>(fourth.size() / 2);
+  std::nth_element(fourth.begin(), middle, fourth.end());
+  return 1.4826 * *middle / std::sqrt(70.0);
 }
 
 Kernel gaussian_kernel(double sigma) {

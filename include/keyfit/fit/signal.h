@@ -7,9 +7,10 @@
 namespace keyfit {
 
 // The standard deviation of white measurement noise in a sampled signal, estimated robustly
-// from second differences: for noise of deviation s they have deviation sqrt(6) s, while a
-// smooth motion sampled densely contributes little; the median absolute value (scaled by
-// 1.4826 to a deviation) ignores the few frames of fast motion. 0 for fewer than 3 samples.
+// from fourth differences: for noise of deviation s they have deviation sqrt(70) s, while a
+// smooth motion sampled densely contributes almost nothing; the median absolute value (scaled
+// by 1.4826 to a deviation) ignores the few frames of abrupt motion. 0 for fewer than 5
+// samples.
 double estimate_jitter(std::span<const double> values);
 
 // A linear filter as taps centred on the output sample: out[i] = sum_k taps[k] x[i + k - r].
