@@ -109,6 +109,24 @@ std::vector<Key> catmull_rom_keys(std::span<const double> values, std::span<cons
   return keys;
 }
 
+std::vector<Key> linear_keys(std::span<const double> values, std::span<const int> frames) {
+  std::vector<Key> keys = catmull_rom_keys(values, frames);
+  const auto chord = [&](std::size_t k) {  // value change over the segment from key k
+    return values[static_cast<std::size_t>(frames[k + 1])] -
+           values[static_cast<std::size_t>(frames[k])];
+  };
+  const std::size_t n = keys.size();
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    keys[k].out.value = chord(k);  // out.frame is the segment's length: slope * length
+    keys[k + 1].in.value = chord(k);
+  }
+  if (n >= 2) {
+    keys[0].in.value = keys[0].out.value;
+    keys[n - 1].out.value = keys[n - 1].in.value;
+  }
+  return keys;
+}
+
 CurveError catmull_rom_error(std::span<const double> values, std::span<const int> frames) {
   return curve_error(values, frames, kInfinity);
 }
@@ -350,6 +368,14 @@ KeyedClip pose_keys_catmull_rom(const Clip& clip, std::span<const int> frames) {
   keyed.channels.resize(static_cast<std::size_t>(clip.channel_count()));
   for (int c = 0; c < clip.channel_count(); ++c) {
     keyed.channels[static_cast<std::size_t>(c)].keys = catmull_rom_keys(clip.channel(c), frames);
+  }
+  return keyed;
+}
+
+KeyedClip pose_keys_linear(const Clip& clip, std::span<const int> frames) {
+  KeyedClip keyed = pose_keys_catmull_rom(clip, frames);
+  for (int c = 0; c < clip.channel_count(); ++c) {
+    keyed.channels[static_cast<std::size_t>(c)].keys = linear_keys(clip.channel(c), frames);
   }
   return keyed;
 }

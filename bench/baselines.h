@@ -34,6 +34,10 @@ namespace keyfit::baselines {
 // key's `out` copy the time handle of their only segment.
 std::vector<Key> catmull_rom_keys(std::span<const double> values, std::span<const int> frames);
 
+// Keys at `frames` with the data's values and linear interpolation between them: each key's
+// in and out tangents follow the chords of its two segments (one-sided at the ends).
+std::vector<Key> linear_keys(std::span<const double> values, std::span<const int> frames);
+
 // The largest |curve - data| over all frames of `values`, for the Catmull-Rom curve through the
 // samples at `frames` (which must include 0 and values.size() - 1), and a frame where it occurs.
 struct CurveError {
@@ -134,6 +138,9 @@ std::vector<SalientSelection> salient_poses(const SalientTable& table,
 // data and Catmull-Rom tangents per channel (catmull_rom_keys). `frames` must include 0 and the
 // last frame.
 KeyedClip pose_keys_catmull_rom(const Clip& clip, std::span<const int> frames);
+// The same keys with linear interpolation of every channel (linear_keys): the curves Salient
+// Poses' own error assumes, were channels positions rather than angles.
+KeyedClip pose_keys_linear(const Clip& clip, std::span<const int> frames);
 
 // World-space error: the largest distance, over all frames, joints and end sites, between the
 // joint positions by forward kinematics of `data` and of `fitted` (same skeleton and frame

@@ -37,7 +37,9 @@
 // found by bisection: the smallest joint tolerance (to 1%, at most 14 fits) whose key count is
 // at most K, and of the fits tried with at most K keys the one of lowest error is reported.
 // Both are then measured the same way: max world-space joint error (every joint and
-// end site, every frame) of the sampled curves against the data (max_joint_error).
+// end site, every frame) of the sampled curves against the data (max_joint_error). Salient
+// Poses' keys are measured twice: channels through Catmull-Rom curves, as every baseline here,
+// and channels interpolated linearly between the keys.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -563,7 +565,7 @@ int run_pose(const Options& options, const std::vector<fs::path>& files) {
                "s", "note"});
   struct PoseTotal {
     int files = 0;
-    double worst_salient = 0, worst_keyfit = 0;
+    double worst_salient = 0, worst_linear = 0, worst_keyfit = 0;
     int keyfit_better = 0;
   };
   std::map<double, PoseTotal> totals;
@@ -592,13 +594,19 @@ int run_pose(const Options& options, const std::vector<fs::path>& files) {
                    fmt::format("infeasible with --max-span {}", options.max_span)});
         continue;
       }
-      const KeyedClip keyed = baselines::pose_keys_catmull_rom(clip, s.frames);
-      const double salient_error = baselines::max_joint_error(clip, sample_keyed_clip(keyed));
-      table.add({loaded->name, "salient", share, std::to_string(s.frames.size()),
-                 percent(static_cast<long long>(s.frames.size()), clip.frame_count),
-                 number(salient_error), "-", number(table_seconds + dp_seconds, 2),
-                 fmt::format("chord error {:.3f}; table {:.2f} s, DP {:.2f} s", s.error,
-                             table_seconds, dp_seconds)});
+      const double salient_error = baselines::max_joint_error(
+          clip, sample_keyed_clip(baselines::pose_keys_catmull_rom(clip, s.frames)));
+      const double linear_error = baselines::max_joint_error(
+          clip, sample_keyed_clip(baselines::pose_keys_linear(clip, s.frames)));
+      const std::string salient_keys = std::to_string(s.frames.size());
+      const std::string salient_share =
+          percent(static_cast<long long>(s.frames.size()), clip.frame_count);
+      table.add({loaded->name, "salient", share, salient_keys, salient_share, number(salient_error),
+                 "-", number(table_seconds + dp_seconds, 2),
+                 fmt::format("Catmull-Rom; chord error {:.3f}; table {:.2f} s, DP {:.2f} s",
+                             s.error, table_seconds, dp_seconds)});
+      table.add({loaded->name, "salient linear", share, salient_keys, salient_share,
+                 number(linear_error), "-", "-", "the same keys, channels linear"});
       start = Clock::now();
       // Salient Poses' chord error is a fair first guess of the joint tolerance.
       const PoseFit fit =
@@ -615,17 +623,19 @@ int run_pose(const Options& options, const std::vector<fs::path>& files) {
       PoseTotal& total = totals[options.pose_shares[n]];
       ++total.files;
       total.worst_salient = std::max(total.worst_salient, salient_error);
+      total.worst_linear = std::max(total.worst_linear, linear_error);
       total.worst_keyfit = std::max(total.worst_keyfit, fit.error);
-      if (fit.error < salient_error) ++total.keyfit_better;
+      if (fit.error < std::min(salient_error, linear_error)) ++total.keyfit_better;
     }
   }
   table.print(options.markdown);
   std::printf("Summary: pose keys at equal key counts (keyfit's at most Salient Poses')\n\n");
-  Table summary({"K", "files", "worst salient", "worst keyfit pose", "files keyfit lower"});
+  Table summary({"K", "files", "worst salient", "worst salient linear", "worst keyfit pose",
+                 "files keyfit lower than both"});
   for (const auto& [share, total] : totals) {
     summary.add({fmt::format("{:g}%", share), std::to_string(total.files),
-                 number(total.worst_salient), number(total.worst_keyfit),
-                 std::to_string(total.keyfit_better)});
+                 number(total.worst_salient), number(total.worst_linear),
+                 number(total.worst_keyfit), std::to_string(total.keyfit_better)});
   }
   summary.print(options.markdown);
   return 0;

@@ -74,6 +74,17 @@ TEST(Baselines, CatmullRomKeysHaveUniformTimeHandlesAndCentralSlopes) {
   EXPECT_NEAR(catmull_rom_error(values, frames).max, max_error(values, keys), 1e-12);
 }
 
+TEST(Baselines, LinearKeysInterpolateLinearly) {
+  const std::vector<double> values{0, 5, -1, 7, 2, 2, 3, 9};
+  const std::vector<int> frames{0, 3, 7};
+  std::vector<double> curve(values.size());
+  sample(linear_keys(values, frames), curve);
+  for (int f = 0; f < 8; ++f) {
+    const double expected = f <= 3 ? 7.0 * f / 3 : 7 + 2.0 * (f - 3) / 4;
+    EXPECT_NEAR(curve[static_cast<std::size_t>(f)], expected, 1e-12) << f;
+  }
+}
+
 TEST(Baselines, RdpCatmullRomMeetsItsToleranceOnNoisyData) {
   const std::vector<double> values = noisy_wave(400, 7);
   for (double tolerance : {0.5, 1.0, 2.0}) {
