@@ -35,6 +35,9 @@ endif()
 if(KEYFIT_SANITIZE)
   add_compile_options(-fsanitize=${KEYFIT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${KEYFIT_SANITIZE})
+  # GCC's flow analysis under sanitizers reports uninitialised members inside std::regex and
+  # std::function that are not there; the normal build keeps the warning.
+  target_compile_options(keyfit_warnings INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 # The library: everything but the command-line driver.
