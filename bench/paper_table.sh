@@ -17,7 +17,7 @@ for f in "$dir"/*.bvh; do
     /^channels:/ { channels=$2; frames=substr($3,2) }
     /^initial keys:/ { initial=$3 " " $4 }
     /^keys:/ { keys=$2 " " $3 }
-    /^iterations:/ { iter=$2 ", " $8 }
+    /^iterations:/ { iter=$2 ", " $7 }
     /^rotation:/ { rot=$3 " / " $6 }
     /^translation:/ { tra=$3 " / " $6 }
     /^time:/ { t=$2 }

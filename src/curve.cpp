@@ -100,7 +100,19 @@ void subdivide(const SubdivisionPiece& piece, int first, int last, double tolera
                       std::abs(piece.x2 - (piece.x0 + 2 * piece.x3) / 3) <= tolerance;
   if (linear || depth >= 48 || span <= 0) {
     for (int f = first; f <= last; ++f) {
-      const double s = span > 0 ? std::clamp((f - piece.x0) / span, 0.0, 1.0) : 0.5;
+      double s = span > 0 ? std::clamp((f - piece.x0) / span, 0.0, 1.0) : 0.5;
+      // Two Newton steps on the piece's own cubic polish the linear reading, so the value
+      // error no longer scales with the tolerance: a search cannot exploit it.
+      for (int step = 0; step < 2 && span > 0; ++step) {
+        const double t = 1 - s;
+        const double x = t * t * t * piece.x0 + 3 * t * t * s * piece.x1 +
+                         3 * t * s * s * piece.x2 + s * s * s * piece.x3;
+        const double slope =
+            3 * (t * t * (piece.x1 - piece.x0) + 2 * t * s * (piece.x2 - piece.x1) +
+                 s * s * (piece.x3 - piece.x2));
+        if (!(slope > 0)) break;
+        s = std::clamp(s - (x - f) / slope, 0.0, 1.0);
+      }
       parameters[f - offset] = piece.u0 + s * (piece.u1 - piece.u0);
     }
     return;

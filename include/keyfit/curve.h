@@ -65,9 +65,9 @@ double solve_parameter(const HermiteSegment& segment, double frame);
 // Evaluation at the integer frames of a segment by recursive subdivision of its Bezier form,
 // as in Önder et al.: the curve is split at u = 1/2 until the frame part of a piece is linear
 // to within `tolerance` frames, then the parameter of each frame inside the piece is read off
-// linearly. Writes the parameter u of frames first, first+1, ..., first+count-1 into
-// `parameters` (which must have `count` elements). The segment must be monotonic and the
-// frames inside its span.
+// linearly and polished by two Newton steps on the piece's cubic. Writes the parameter u of frames
+// first, first+1, ..., first+count-1 into `parameters` (which must have `count` elements). The
+// segment must be monotonic and the frames inside its span.
 void subdivide_parameters(const HermiteSegment& segment, int first, int count, double tolerance,
                           std::span<double> parameters);
 

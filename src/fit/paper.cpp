@@ -286,10 +286,31 @@ PaperStart paper_start(std::span<const double> values, const PaperOptions& optio
     if (!(tangent_frame > 0)) tangent_frame = 1.0;
     Key key;
     key.frame = frames[k];
-    key.value = start.initial.smoothed[frames[k]];
+    // The smoothed value, unless smoothing moved it far beyond the noise (across a jump).
+    const double raw = values[frames[k]];
+    const double smooth = start.initial.smoothed[frames[k]];
+    key.value = std::abs(smooth - raw) > 4 * start.initial.jitter + 1e-12 ? raw : smooth;
     key.out = {tangent_frame, start.initial.slope[frames[k]] * tangent_frame};
     key.in = key.out;
     start.keys.push_back(key);
+  }
+  // The data's slope at a key next to a jump or a sharp turn can be far steeper than the
+  // segments it starts: limit it as Fritsch and Carlson do (no more than three times either
+  // neighbouring secant, zero between secants of opposite sign) so the first estimate does not
+  // overshoot.
+  for (int k = 0; k < n; ++k) {
+    Key& key = start.keys[k];
+    const double slope = key.out.value / key.out.frame;
+    double limit = std::abs(slope);
+    for (int side : {-1, 1}) {
+      const int j = k + side;
+      if (j < 0 || j >= n) continue;
+      const double secant = (start.keys[j].value - key.value) / (start.keys[j].frame - key.frame);
+      if (secant * slope < 0) limit = 0;
+      limit = std::min(limit, 3 * std::abs(secant));
+    }
+    key.out.value = std::copysign(limit, slope) * key.out.frame;
+    key.in = key.out;
   }
   const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
   const double range = values.empty() ? 0.0 : *hi - *lo;

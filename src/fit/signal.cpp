@@ -15,9 +15,16 @@ double estimate_jitter(std::span<const double> values) {
     fourth[i] = std::abs(values[i + 4] - 4 * values[i + 3] + 6 * values[i + 2] - 4 * values[i + 1] +
                          values[i]);
   }
+  double mean = 0;
+  for (double v : fourth) mean += v;
+  mean /= static_cast<double>(fourth.size());
   const auto middle = fourth.begin() + static_cast<std::ptrdiff_t>(fourth.size() / 2);
   std::nth_element(fourth.begin(), middle, fourth.end());
-  return 1.4826 * *middle / std::sqrt(70.0);
+  const double robust = 1.4826 * *middle / std::sqrt(70.0);
+  // Data stored with few digits repeat values, so most differences are exactly zero and the
+  // median says nothing; the mean absolute difference (sqrt(2/pi) deviations for Gaussian
+  // noise) still sees the quantisation noise.
+  return robust > 0 ? robust : std::sqrt(M_PI / 2) * mean / std::sqrt(70.0);
 }
 
 Kernel gaussian_kernel(double sigma) {
