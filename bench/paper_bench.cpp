@@ -33,7 +33,7 @@ void PaperSegmentCosts(benchmark::State& state, bool fast) {
   const PaperSteps steps{1.0, 0.5, 0.25 * length, 1.5};
   std::vector<double> costs(kPaperChoices * kPaperChoices);
   for (auto _ : state) {
-    paper_segment_costs(values, keys, 1, steps, 1e-3, fast, costs);
+    paper_segment_costs(values, keys, 1, steps, 0.05, fast, costs);
     benchmark::DoNotOptimize(costs.data());
   }
   state.SetItemsProcessed(state.iterations() * kPaperChoices * kPaperChoices);

@@ -59,8 +59,9 @@ struct PaperOptions {
   // fraction. Default 0.05.
   double refine_below = 0.05;
   // The subdivision stops when a piece's frame part is linear to within this, in frames.
-  // Default 1e-2 (a hundredth of a frame).
-  double subdivision_tolerance = 1e-2;
+  // Newton steps then polish each frame's parameter, so this sets speed more than accuracy.
+  // Default 0.05.
+  double subdivision_tolerance = 0.05;
   // Use the quadratic-form evaluation of the 81 value choices (same optimum). Default true.
   bool fast = true;
   // Channels fitted at once; 0 = one per hardware thread. The result does not depend on it.
