@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "keyfit/io/formats.h"
+
 namespace keyfit::cli {
 
 int report_failure(const Error& error) {
@@ -19,6 +21,11 @@ int report_usage_error(std::string_view message, std::string_view command) {
     fmt::print(stderr, "Run 'keyfit {} --help' for usage.\n", command);
   }
   return kExitUsage;
+}
+
+std::string unknown_clip_format(const std::filesystem::path& path, std::string_view role) {
+  if (clip_format_of(path)) return {};
+  return fmt::format("unknown {} format '{}'; expected .bvh", role, path.extension().string());
 }
 
 std::string output_overwrites_input(const std::filesystem::path& input,

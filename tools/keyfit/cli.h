@@ -32,6 +32,10 @@ int report_failure(const Error& error);
 // Prints "keyfit: error: MESSAGE" and a hint to standard error and returns kExitUsage.
 int report_usage_error(std::string_view message, std::string_view command);
 
+// A usage error message when `path` (the command's "input" or "output") has no extension of a
+// clip format keyfit knows; empty when it has.
+std::string unknown_clip_format(const std::filesystem::path& path, std::string_view role);
+
 // A usage error message when `output` would overwrite `input` (same path, or the same file
 // through another name); empty when writing is allowed.
 std::string output_overwrites_input(const std::filesystem::path& input,

@@ -15,17 +15,11 @@ struct ConvertOptions {
 };
 
 int run_convert(const ConvertOptions& options) {
-  if (!clip_format_of(options.input)) {
-    return report_usage_error(
-        fmt::format("unknown input format '{}'; expected .bvh",
-                    std::filesystem::path(options.input).extension().string()),
-        "convert");
+  if (std::string unknown = unknown_clip_format(options.input, "input"); !unknown.empty()) {
+    return report_usage_error(unknown, "convert");
   }
-  if (!clip_format_of(options.output)) {
-    return report_usage_error(
-        fmt::format("unknown output format '{}'; expected .bvh",
-                    std::filesystem::path(options.output).extension().string()),
-        "convert");
+  if (std::string unknown = unknown_clip_format(options.output, "output"); !unknown.empty()) {
+    return report_usage_error(unknown, "convert");
   }
   if (std::string refusal = output_overwrites_input(options.input, options.output);
       !refusal.empty()) {

@@ -24,11 +24,8 @@ struct ChannelSummary {
 };
 
 int run_info(const InfoOptions& options) {
-  if (!clip_format_of(options.input)) {
-    return report_usage_error(
-        fmt::format("unknown input format '{}'; expected .bvh",
-                    std::filesystem::path(options.input).extension().string()),
-        "info");
+  if (std::string unknown = unknown_clip_format(options.input, "input"); !unknown.empty()) {
+    return report_usage_error(unknown, "info");
   }
   Result<Clip> clip = read_clip(options.input);
   if (!clip) return report_failure(clip.error());

@@ -163,11 +163,8 @@ int run_reduce(ReduceOptions options) {
     }
     kinds.push_back(*kind);
   }
-  if (!clip_format_of(options.input)) {
-    return report_usage_error(
-        fmt::format("unknown input format '{}'; expected .bvh",
-                    std::filesystem::path(options.input).extension().string()),
-        "reduce");
+  if (std::string unknown = unknown_clip_format(options.input, "input"); !unknown.empty()) {
+    return report_usage_error(unknown, "reduce");
   }
   Result<Clip> read = read_clip(options.input);
   if (!read) return report_failure(read.error());

@@ -16,11 +16,8 @@ struct SampleCommandOptions {
 };
 
 int run_sample(const SampleCommandOptions& options) {
-  if (!clip_format_of(options.output)) {
-    return report_usage_error(
-        fmt::format("unknown output format '{}'; expected .bvh",
-                    std::filesystem::path(options.output).extension().string()),
-        "sample");
+  if (std::string unknown = unknown_clip_format(options.output, "output"); !unknown.empty()) {
+    return report_usage_error(unknown, "sample");
   }
   const Clip clip = make_sample_clip(options.sample);
   if (Status written = write_clip(clip, options.output); !written) {
