@@ -105,14 +105,14 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
   std::vector<std::vector<double>> smooth;
   const Kernel kernel = gaussian_kernel(2.0);
   for (const ChannelTarget& channel : channels) smooth.push_back(filter(kernel, channel.data));
-  auto still = [&](int first, int last, double jitters) {
+  auto still = [&](int first, int last) {
     for (std::size_t c = 0; c < channels.size(); ++c) {
       const auto raw = channels[c].data.subspan(first, last - first + 1);
       const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
       if (*hi - *lo > 1.8 * channels[c].tolerance) return false;
       const auto [slo, shi] =
           std::minmax_element(smooth[c].begin() + first, smooth[c].begin() + last + 1);
-      const double band = std::min(channels[c].tolerance, jitters * channels[c].jitter + 1e-12);
+      const double band = std::min(channels[c].tolerance, 3.0 * channels[c].jitter + 1e-12);
       if (*shi - *slo > band) return false;
     }
     return true;
@@ -120,14 +120,39 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
   std::vector<std::array<int, 2>> spans;
   int start = 0;
   while (start + min_frames <= frames) {
-    if (!still(start, start + min_frames - 1, 3.0)) {
+    if (!still(start, start + min_frames - 1)) {
       ++start;
       continue;
     }
     // Once found, a hold extends while its smoothed signal stays within six deviations, so
-    // that the drift of the smoothed noise over a long hold does not cut it in two.
+    // that the drift of the smoothed noise over a long hold does not cut it in two. The
+    // ranges grow by one frame at a time, so a hold of any length costs linear time.
     int end = start + min_frames - 1;
-    while (end + 1 < frames && still(start, end + 1, 6.0)) ++end;
+    std::vector<std::array<double, 4>> range(channels.size());  // raw lo, hi; smoothed lo, hi
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      const auto raw = channels[c].data.subspan(start, min_frames);
+      const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
+      const auto [slo, shi] =
+          std::minmax_element(smooth[c].begin() + start, smooth[c].begin() + end + 1);
+      range[c] = {*lo, *hi, *slo, *shi};
+    }
+    auto extends = [&](int frame) {
+      for (std::size_t c = 0; c < channels.size(); ++c) {
+        const double x = channels[c].data[frame];
+        const double y = smooth[c][frame];
+        const auto& r = range[c];
+        if (std::max(r[1], x) - std::min(r[0], x) > 1.8 * channels[c].tolerance) return false;
+        const double band = std::min(channels[c].tolerance, 6.0 * channels[c].jitter + 1e-12);
+        if (std::max(r[3], y) - std::min(r[2], y) > band) return false;
+      }
+      for (std::size_t c = 0; c < channels.size(); ++c) {
+        auto& r = range[c];
+        r = {std::min(r[0], channels[c].data[frame]), std::max(r[1], channels[c].data[frame]),
+             std::min(r[2], smooth[c][frame]), std::max(r[3], smooth[c][frame])};
+      }
+      return true;
+    };
+    while (end + 1 < frames && extends(end + 1)) ++end;
     spans.push_back({start, end});
     start = end + 1;
   }
@@ -150,101 +175,80 @@ void refit(std::span<const ChannelTarget> channels, GroupFit& fit, int first, in
   }
 }
 
-// Keeps the handles of untouched segments (refined in weighted mode); new segments get handles
-// at a third of their interval.
-void insert_key(GroupFit& fit, int position, int frame) {
-  auto& layout = fit.layout;
-  layout.frames.insert(layout.frames.begin() + position, frame);
-  layout.corner.insert(layout.corner.begin() + position, 0);
-  fit.hold.insert(fit.hold.begin() + position, 0);
-  for (KeyValues& values : fit.values) {
-    const double v = values.value[std::max(0, position - 1)];
-    values.value.insert(values.value.begin() + position, v);
-    values.slope_in.insert(values.slope_in.begin() + position, 0.0);
-    values.slope_out.insert(values.slope_out.begin() + position, 0.0);
-  }
-  // Segment position - 1 splits into position - 1 and position.
-  const int split = position - 1;
-  layout.out_handle.insert(layout.out_handle.begin() + split, 0.0);
-  layout.in_handle.insert(layout.in_handle.begin() + split, 0.0);
-  layout.parameters.insert(layout.parameters.begin() + split, std::vector<double>());
-  for (int k : {split, split + 1}) {
-    layout.out_handle[k] = layout.in_handle[k] = layout.frames[k + 1] - layout.frames[k];
-    layout.parameters[k].clear();
-  }
-}
-
-void erase_key(GroupFit& fit, int position) {
-  auto& layout = fit.layout;
-  layout.frames.erase(layout.frames.begin() + position);
-  layout.corner.erase(layout.corner.begin() + position);
-  fit.hold.erase(fit.hold.begin() + position);
-  for (KeyValues& values : fit.values) {
-    values.value.erase(values.value.begin() + position);
-    values.slope_in.erase(values.slope_in.begin() + position);
-    values.slope_out.erase(values.slope_out.begin() + position);
-  }
-  // Segments position - 1 and position merge into position - 1.
-  const int merged = position - 1;
-  layout.out_handle.erase(layout.out_handle.begin() + position);
-  layout.in_handle.erase(layout.in_handle.begin() + position);
-  layout.parameters.erase(layout.parameters.begin() + position);
-  layout.out_handle[merged] = layout.in_handle[merged] =
-      layout.frames[merged + 1] - layout.frames[merged];
-  layout.parameters[merged].clear();
-}
-
-// Keys [first, last] of a fit and the segments between them, to put back after a trial.
-struct WindowSnapshot {
-  int first = 0;
-  std::vector<int> frames;
-  std::vector<unsigned char> corner, hold;
-  std::vector<double> out_handle, in_handle;
-  std::vector<std::vector<double>> parameters;
-  std::vector<KeyValues> values;
-
-  static WindowSnapshot take(const GroupFit& fit, int first, int last) {
-    const KeyLayout& layout = fit.layout;
-    auto keys = [&](const auto& v) { return std::vector(v.begin() + first, v.begin() + last + 1); };
-    auto segments = [&](const auto& v) { return std::vector(v.begin() + first, v.begin() + last); };
-    WindowSnapshot snapshot{first,
-                            keys(layout.frames),
-                            keys(layout.corner),
-                            keys(fit.hold),
-                            segments(layout.out_handle),
-                            segments(layout.in_handle),
-                            segments(layout.parameters),
-                            {}};
-    for (const KeyValues& v : fit.values) {
-      snapshot.values.push_back({keys(v.value), keys(v.slope_in), keys(v.slope_out)});
-    }
-    return snapshot;
-  }
-
-  // Replaces the `keys_now` keys that stand at `first` now by the saved ones.
-  void restore(GroupFit& fit, int keys_now) const {
-    auto put_keys = [&](auto& v, const auto& saved) {
-      v.erase(v.begin() + first, v.begin() + first + keys_now);
-      v.insert(v.begin() + first, saved.begin(), saved.end());
-    };
-    auto put_segments = [&](auto& v, const auto& saved) {
-      v.erase(v.begin() + first, v.begin() + first + keys_now - 1);
-      v.insert(v.begin() + first, saved.begin(), saved.end());
-    };
-    KeyLayout& layout = fit.layout;
-    put_keys(layout.frames, frames);
-    put_keys(layout.corner, corner);
-    put_keys(fit.hold, hold);
-    put_segments(layout.out_handle, out_handle);
-    put_segments(layout.in_handle, in_handle);
-    put_segments(layout.parameters, parameters);
-    for (std::size_t c = 0; c < fit.values.size(); ++c) {
-      put_keys(fit.values[c].value, values[c].value);
-      put_keys(fit.values[c].slope_in, values[c].slope_in);
-      put_keys(fit.values[c].slope_out, values[c].slope_out);
-    }
-  }
+// A segment's time handles and cached parameters (KeyLayout keeps them per segment).
+struct Segment {
+  double out_handle = 0.0;
+  double in_handle = 0.0;
+  std::vector<double> parameters;
 };
+
+Segment segment_of(const GroupFit& fit, int k) {
+  const KeyLayout& layout = fit.layout;
+  return {layout.out_handle[k], layout.in_handle[k], layout.parameters[k]};
+}
+
+// Appends key k of `source` (frame, flags and every channel's values) to `fit`.
+void append_key(GroupFit& fit, const GroupFit& source, int k) {
+  fit.layout.frames.push_back(source.layout.frames[k]);
+  fit.layout.corner.push_back(source.layout.corner[k]);
+  fit.hold.push_back(source.hold[k]);
+  fit.values.resize(source.values.size());
+  for (std::size_t c = 0; c < source.values.size(); ++c) {
+    fit.values[c].value.push_back(source.values[c].value[k]);
+    fit.values[c].slope_in.push_back(source.values[c].slope_in[k]);
+    fit.values[c].slope_out.push_back(source.values[c].slope_out[k]);
+  }
+}
+
+void append_segment(GroupFit& fit, Segment segment) {
+  fit.layout.out_handle.push_back(segment.out_handle);
+  fit.layout.in_handle.push_back(segment.in_handle);
+  fit.layout.parameters.push_back(std::move(segment.parameters));
+}
+
+// Copies the values of key `from` of `source` over key `to` of `fit`.
+void copy_values(GroupFit& fit, int to, const GroupFit& source, int from) {
+  for (std::size_t c = 0; c < fit.values.size(); ++c) {
+    fit.values[c].value[to] = source.values[c].value[from];
+    fit.values[c].slope_in[to] = source.values[c].slope_in[from];
+    fit.values[c].slope_out[to] = source.values[c].slope_out[from];
+  }
+}
+
+// Adds keys at `frames` (sorted; frames that are keys already are skipped) in one merge. A new
+// key starts with the value of the key before it; the segments it splits get handles at a
+// third of their interval, the others keep theirs (refined in weighted mode).
+void insert_at(GroupFit& fit, const std::vector<int>& frames) {
+  GroupFit merged;
+  const int keys = fit.layout.key_count();
+  merged.values.resize(fit.values.size());
+  std::size_t next = 0;
+  for (int k = 0; k < keys; ++k) {
+    append_key(merged, fit, k);
+    if (k + 1 == keys) break;
+    const int a = fit.layout.frames[k];
+    const int b = fit.layout.frames[k + 1];
+    while (next < frames.size() && frames[next] <= a) ++next;
+    if (next == frames.size() || frames[next] >= b) {
+      append_segment(merged, segment_of(fit, k));
+      continue;
+    }
+    for (; next < frames.size() && frames[next] < b; ++next) {
+      const int frame = frames[next];
+      if (frame == merged.layout.frames.back()) continue;
+      const double interval = frame - merged.layout.frames.back();
+      append_segment(merged, {interval, interval, {}});
+      append_key(merged, fit, k);
+      merged.layout.frames.back() = frame;
+      merged.layout.corner.back() = 0;
+      merged.hold.back() = 0;
+      for (KeyValues& values : merged.values) values.slope_in.back() = values.slope_out.back() = 0;
+    }
+    const double interval = b - merged.layout.frames.back();
+    append_segment(merged, {interval, interval, {}});
+  }
+  fit = std::move(merged);
+}
 
 // Time-handle shapes tried for a merged segment in weighted mode, as multiples of the
 // interval (1, 1 is the third-of-interval handle); nearest to it first.
@@ -280,16 +284,6 @@ double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit,
 }
 
 namespace {
-
-void insert_at(GroupFit& fit, const std::vector<int>& frames) {
-  for (int frame : frames) {
-    const auto& keys = fit.layout.frames;
-    const int position =
-        static_cast<int>(std::lower_bound(keys.begin(), keys.end(), frame) - keys.begin());
-    if (position < static_cast<int>(keys.size()) && keys[position] == frame) continue;
-    insert_key(fit, position, frame);
-  }
-}
 
 // Inserts a key at the worst frame of each segment that breaks the bound and refits, until
 // none does. It ends: with a key at every frame the curve meets every sample.
@@ -352,6 +346,97 @@ void insert_until_unbiased(std::span<const ChannelTarget> channels, GroupFit& fi
     refit(channels, fit, 0, layout.key_count() - 1, false);
     insert_until_within(channels, fit);
   }
+}
+
+// Removes key `position` from a (small) fit: its two segments merge into one with handles at a
+// third of the merged interval.
+void erase_key(GroupFit& fit, int position) {
+  auto erase = [position](auto& v, int at) { v.erase(v.begin() + at); };
+  KeyLayout& layout = fit.layout;
+  erase(layout.frames, position);
+  erase(layout.corner, position);
+  erase(fit.hold, position);
+  for (KeyValues& values : fit.values) {
+    erase(values.value, position);
+    erase(values.slope_in, position);
+    erase(values.slope_out, position);
+  }
+  erase(layout.out_handle, position);
+  erase(layout.in_handle, position);
+  erase(layout.parameters, position);
+  const int merged = position - 1;
+  layout.out_handle[merged] = layout.in_handle[merged] =
+      layout.frames[merged + 1] - layout.frames[merged];
+  layout.parameters[merged].clear();
+}
+
+// One pass of key removal, left to right. A key that is neither mandatory nor a hold goes when
+// a refit of its window (two keys either side, the window's ends fixed) keeps the bound; in
+// weighted mode a few time-handle shapes of the merged segment are tried. Each trial works on
+// a copy of its window and kept keys are appended to a new fit, so a pass costs linear time
+// in the clip's length. True when a key was removed.
+bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
+                  const std::vector<int>& mandatory, const SelectionOptions& options) {
+  const int keys = fit.layout.key_count();
+  if (keys < 3) return false;
+  GroupFit kept;
+  kept.values.resize(fit.values.size());
+  append_key(kept, fit, 0);
+  Segment pending = segment_of(fit, 0);  // from kept's last key to key k
+  bool removed = false;
+  for (int k = 1; k + 1 < keys; ++k) {
+    const bool fixed =
+        fit.hold[k] || std::binary_search(mandatory.begin(), mandatory.end(), fit.layout.frames[k]);
+    if (!fixed) {
+      GroupFit window;
+      window.values.resize(fit.values.size());
+      const int kept_last = kept.layout.key_count() - 1;
+      const int position = kept_last >= 1 ? 2 : 1;  // of key k in the window
+      if (position == 2) {
+        append_key(window, kept, kept_last - 1);
+        append_segment(window, segment_of(kept, kept_last - 1));
+      }
+      append_key(window, kept, kept_last);
+      append_segment(window, pending);
+      append_key(window, fit, k);
+      for (int j = k; j < std::min(keys - 1, k + 2); ++j) {
+        append_segment(window, segment_of(fit, j));
+        append_key(window, fit, j + 1);
+      }
+      erase_key(window, position);
+      const int last = window.layout.key_count() - 1;
+      refit(channels, window, 0, last, true);
+      double ratio = worst_ratio(channels, window, 0, last);
+      if (ratio > 1.0 && ratio < 2.0 && options.weighted) {
+        // Free time handles reshape the merged segment; try a few shapes.
+        const int merged = position - 1;
+        KeyLayout& layout = window.layout;
+        const double interval = layout.frames[merged + 1] - layout.frames[merged];
+        for (const auto& shape : kHandleShapes) {
+          layout.out_handle[merged] = shape[0] * interval;
+          layout.in_handle[merged] = shape[1] * interval;
+          layout.refresh_parameters(merged);
+          refit(channels, window, 0, last, true);
+          ratio = worst_ratio(channels, window, 0, last);
+          if (ratio <= 1.0) break;
+        }
+      }
+      if (ratio <= 1.0) {
+        copy_values(kept, kept_last, window, position - 1);
+        copy_values(fit, k + 1, window, position);
+        pending = segment_of(window, position - 1);
+        removed = true;
+        continue;
+      }
+    }
+    append_segment(kept, std::move(pending));
+    append_key(kept, fit, k);
+    pending = segment_of(fit, k);
+  }
+  append_segment(kept, std::move(pending));
+  append_key(kept, fit, keys - 1);
+  fit = std::move(kept);
+  return removed;
 }
 
 GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int frame_count,
@@ -426,42 +511,9 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
 
   insert_until_within(channels, fit);
 
-  // Remove keys one at a time where a local refit keeps the bound.
+  // Remove keys where a local refit keeps the bound, in passes until none goes.
   for (int pass = 0; pass < 4; ++pass) {
-    bool removed = false;
-    for (int k = 1; k + 1 < layout.key_count(); ++k) {
-      if (fit.hold[k] || std::binary_search(mandatory.begin(), mandatory.end(), layout.frames[k])) {
-        continue;
-      }
-      // Try in place; on failure the window [k - 2, k + 2] is put back as it was.
-      const WindowSnapshot snapshot =
-          WindowSnapshot::take(fit, std::max(0, k - 2), std::min(layout.key_count() - 1, k + 2));
-      erase_key(fit, k);
-      const int first = std::max(0, k - 2);
-      const int last = std::min(layout.key_count() - 1, k + 1);
-      refit(channels, fit, first, last, true);
-      double ratio = worst_ratio(channels, fit, first, last);
-      if (ratio > 1.0 && ratio < 2.0 && options.weighted) {
-        // Free time handles reshape the merged segment; try a few shapes.
-        const int merged = k - 1;
-        const double interval = layout.frames[k] - layout.frames[merged];
-        for (const auto& shape : kHandleShapes) {
-          fit.layout.out_handle[merged] = shape[0] * interval;
-          fit.layout.in_handle[merged] = shape[1] * interval;
-          fit.layout.refresh_parameters(merged);
-          refit(channels, fit, first, last, true);
-          ratio = worst_ratio(channels, fit, first, last);
-          if (ratio <= 1.0) break;
-        }
-      }
-      if (ratio <= 1.0) {
-        removed = true;
-        --k;
-      } else {
-        snapshot.restore(fit, last - first + 1);
-      }
-    }
-    if (!removed) break;
+    if (!removal_pass(channels, fit, mandatory, options)) break;
   }
   // A last global refit lowers the squared error; it is kept only if the bound still holds.
   GroupFit global = fit;
