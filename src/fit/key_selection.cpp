@@ -94,67 +94,162 @@ int farthest_reach(std::span<const ChannelTarget> channels, int a, int limit, do
   return good;
 }
 
-// Still spans of every channel: [first, last] pairs, at least min_frames long. A span is
-// still when the channel's smoothed signal stays within the smaller of its tolerance and
-// three jitter deviations (with holds of a quarter second or more, slow motion near an
-// extremum moves more than that, so it is not mistaken for a hold), and
-// its raw samples stay within 90% of the tolerance of their mid-range, which the hold keys
-// then take as their value.
+// Still spans of every channel: [first, last] pairs, at least min_frames long, with at least
+// `window` frames between two of them. A span is still when a constant explains it as well as
+// noise would, and within the tolerance:
+// - its raw samples stay within 90% of the tolerance of their mid-range, which the hold keys
+//   then take as their value;
+// - the means of its windows of `window` frames spread over at most six standard errors
+//   (noise / sqrt(window)) and the tolerance, and its end windows are within two standard
+//   errors of its mean (where motion starts or stops inside a span, the span is cut back);
+// - a cubic over the span removes less than 8 noise variances of squared residual (a
+//   chi-square with 3 degrees of freedom exceeds that one time in twenty), and the residual
+//   about the mean exceeds its expectation for noise by at most one standard deviation.
+// Holds are strict on purpose: flattening slow motion that hides in the noise costs more
+// (in error against the clean motion) than the keys a missed hold spends. The noise deviation
+// is the jitter, floored at a fifth of the tolerance for clean data.
 std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> channels, int frames,
-                                            int min_frames) {
-  std::vector<std::vector<double>> smooth;
-  const Kernel kernel = gaussian_kernel(2.0);
-  for (const ChannelTarget& channel : channels) smooth.push_back(filter(kernel, channel.data));
-  auto still = [&](int first, int last) {
+                                            int min_frames, int window) {
+  window = std::clamp(window, 1, min_frames);
+  // means[c][f]: the mean of frames f .. f + window - 1.
+  std::vector<std::vector<double>> means;
+  std::vector<std::vector<double>> prefix;  // prefix[c][f]: the sum of frames 0 .. f - 1
+  std::vector<double> noise;
+  for (const ChannelTarget& channel : channels) {
+    std::vector<double> mean(std::max(0, frames - window + 1));
+    double sum = 0;
+    for (int f = 0; f < frames; ++f) {
+      sum += channel.data[f];
+      if (f >= window) sum -= channel.data[f - window];
+      if (f + 1 >= window) mean[f + 1 - window] = sum / window;
+    }
+    means.push_back(std::move(mean));
+    std::vector<double> sums(frames + 1, 0.0);
+    for (int f = 0; f < frames; ++f) sums[f + 1] = sums[f] + channel.data[f];
+    prefix.push_back(std::move(sums));
+    noise.push_back(std::max(channel.jitter, 0.2 * channel.tolerance));
+  }
+  auto means_band = [&](std::size_t c) {
+    return std::min(channels[c].tolerance,
+                    6.0 * noise[c] / std::sqrt(static_cast<double>(window)) + 1e-12);
+  };
+  // The squared residual that a cubic removes over the constant, in noise variances: a
+  // chi-square with 3 degrees of freedom when the span is noise about a constant.
+  auto constant_explains = [&](int first, int last) {
+    const int n = last - first + 1;
+    // Discrete orthogonal polynomials of degrees 1 to 3 over the span (Gram-Schmidt).
+    std::vector<std::vector<double>> basis;
+    for (int degree = 1; degree <= 3; ++degree) {
+      std::vector<double> p(n);
+      for (int i = 0; i < n; ++i) p[i] = std::pow(2.0 * i / std::max(1, n - 1) - 1.0, degree);
+      auto project_out = [&](const std::vector<double>& q, double q_norm) {
+        double dot = 0;
+        for (int i = 0; i < n; ++i) dot += p[i] * q[i];
+        for (int i = 0; i < n; ++i) p[i] -= dot / q_norm * q[i];
+      };
+      project_out(std::vector<double>(n, 1.0), n);
+      for (const auto& q : basis) {
+        double q_norm = 0;
+        for (double v : q) q_norm += v * v;
+        project_out(q, q_norm);
+      }
+      basis.push_back(std::move(p));
+    }
     for (std::size_t c = 0; c < channels.size(); ++c) {
-      const auto raw = channels[c].data.subspan(first, last - first + 1);
-      const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
-      if (*hi - *lo > 1.8 * channels[c].tolerance) return false;
-      const auto [slo, shi] =
-          std::minmax_element(smooth[c].begin() + first, smooth[c].begin() + last + 1);
-      const double band = std::min(channels[c].tolerance, 3.0 * channels[c].jitter + 1e-12);
-      if (*shi - *slo > band) return false;
+      const auto raw = channels[c].data.subspan(first, n);
+      double explained = 0;
+      for (const auto& p : basis) {
+        double dot = 0;
+        double norm = 0;
+        for (int i = 0; i < n; ++i) {
+          dot += p[i] * raw[i];
+          norm += p[i] * p[i];
+        }
+        if (norm > 0) explained += dot * dot / norm;
+      }
+      if (explained > 8.0 * noise[c] * noise[c] + 1e-24) return false;
+      // Nor may the whole residual about the mean exceed what noise gives by more than one of
+      // its standard deviations (a chi-square with n - 1 degrees of freedom).
+      const double mean = (prefix[c][last + 1] - prefix[c][first]) / n;
+      double residual = 0;
+      for (double x : raw) residual += (x - mean) * (x - mean);
+      const double dof = n - 1;
+      if (residual > (dof + std::sqrt(2.0 * dof)) * noise[c] * noise[c] + 1e-24) return false;
     }
     return true;
   };
   std::vector<std::array<int, 2>> spans;
+  std::vector<std::array<double, 4>> range(channels.size());  // raw lo, hi; means lo, hi
+  auto within = [&](std::size_t c, const std::array<double, 4>& r) {
+    return r[1] - r[0] <= 1.8 * channels[c].tolerance && r[3] - r[2] <= means_band(c);
+  };
   int start = 0;
   while (start + min_frames <= frames) {
-    if (!still(start, start + min_frames - 1)) {
+    const int end = start + min_frames - 1;
+    bool still = true;
+    for (std::size_t c = 0; c < channels.size() && still; ++c) {
+      const auto raw = channels[c].data.subspan(start, min_frames);
+      const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
+      const auto [mlo, mhi] =
+          std::minmax_element(means[c].begin() + start, means[c].begin() + end - window + 2);
+      range[c] = {*lo, *hi, *mlo, *mhi};
+      still = within(c, range[c]);
+    }
+    if (!still || !constant_explains(start, end)) {
       ++start;
       continue;
     }
-    // Once found, a hold extends while its smoothed signal stays within six deviations, so
-    // that the drift of the smoothed noise over a long hold does not cut it in two. The
-    // ranges grow by one frame at a time, so a hold of any length costs linear time.
-    int end = start + min_frames - 1;
-    std::vector<std::array<double, 4>> range(channels.size());  // raw lo, hi; smoothed lo, hi
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-      const auto raw = channels[c].data.subspan(start, min_frames);
-      const auto [lo, hi] = std::minmax_element(raw.begin(), raw.end());
-      const auto [slo, shi] =
-          std::minmax_element(smooth[c].begin() + start, smooth[c].begin() + end + 1);
-      range[c] = {*lo, *hi, *slo, *shi};
+    // Grow the hold while the ranges allow, one frame at a time (linear time), then cut it back
+    // by bisection to a length that a constant explains.
+    int last = end;
+    while (last + 1 < frames) {
+      std::vector<std::array<double, 4>> grown = range;
+      bool ok = true;
+      for (std::size_t c = 0; c < channels.size() && ok; ++c) {
+        const double x = channels[c].data[last + 1];
+        const double m = means[c][last + 2 - window];
+        auto& r = grown[c];
+        r = {std::min(r[0], x), std::max(r[1], x), std::min(r[2], m), std::max(r[3], m)};
+        ok = within(c, r);
+      }
+      if (!ok) break;
+      range = std::move(grown);
+      ++last;
     }
-    auto extends = [&](int frame) {
-      for (std::size_t c = 0; c < channels.size(); ++c) {
-        const double x = channels[c].data[frame];
-        const double y = smooth[c][frame];
-        const auto& r = range[c];
-        if (std::max(r[1], x) - std::min(r[0], x) > 1.8 * channels[c].tolerance) return false;
-        const double band = std::min(channels[c].tolerance, 6.0 * channels[c].jitter + 1e-12);
-        if (std::max(r[3], y) - std::min(r[2], y) > band) return false;
+    if (!constant_explains(start, last)) {
+      int good = end;
+      int bad = last;
+      while (bad - good > 1) {
+        const int middle = (good + bad) / 2;
+        (constant_explains(start, middle) ? good : bad) = middle;
       }
+      last = good;
+    }
+    // Where motion starts or ends inside the span, its end windows sit off the span's mean
+    // by more than noise would put them (two standard errors): such ends are motion.
+    int first = start;
+    auto end_is_off = [&](int at) {
       for (std::size_t c = 0; c < channels.size(); ++c) {
-        auto& r = range[c];
-        r = {std::min(r[0], channels[c].data[frame]), std::max(r[1], channels[c].data[frame]),
-             std::min(r[2], smooth[c][frame]), std::max(r[3], smooth[c][frame])};
+        const double mean = (prefix[c][last + 1] - prefix[c][first]) / (last - first + 1);
+        if (std::abs(means[c][at] - mean) > 2.0 * noise[c] / std::sqrt(double(window))) return true;
       }
-      return true;
+      return false;
     };
-    while (end + 1 < frames && extends(end + 1)) ++end;
-    spans.push_back({start, end});
-    start = end + 1;
+    while (last - first + 1 > min_frames) {
+      if (end_is_off(last - window + 1)) {
+        --last;
+      } else if (end_is_off(first)) {
+        ++first;
+      } else {
+        break;
+      }
+    }
+    if (end_is_off(last - window + 1) || end_is_off(first)) {
+      ++start;
+      continue;
+    }
+    spans.push_back({first, last});
+    start = last + 1 + window;
   }
   return spans;
 }
@@ -180,11 +275,12 @@ struct Segment {
   double out_handle = 0.0;
   double in_handle = 0.0;
   std::vector<double> parameters;
+  unsigned char still = 0;
 };
 
 Segment segment_of(const GroupFit& fit, int k) {
   const KeyLayout& layout = fit.layout;
-  return {layout.out_handle[k], layout.in_handle[k], layout.parameters[k]};
+  return {layout.out_handle[k], layout.in_handle[k], layout.parameters[k], fit.still[k]};
 }
 
 // Appends key k of `source` (frame, flags and every channel's values) to `fit`.
@@ -204,6 +300,7 @@ void append_segment(GroupFit& fit, Segment segment) {
   fit.layout.out_handle.push_back(segment.out_handle);
   fit.layout.in_handle.push_back(segment.in_handle);
   fit.layout.parameters.push_back(std::move(segment.parameters));
+  fit.still.push_back(segment.still);
 }
 
 // Copies the values of key `from` of `source` over key `to` of `fit`.
@@ -237,7 +334,7 @@ void insert_at(GroupFit& fit, const std::vector<int>& frames) {
       const int frame = frames[next];
       if (frame == merged.layout.frames.back()) continue;
       const double interval = frame - merged.layout.frames.back();
-      append_segment(merged, {interval, interval, {}});
+      append_segment(merged, {interval, interval, {}, 0});
       append_key(merged, fit, k);
       merged.layout.frames.back() = frame;
       merged.layout.corner.back() = 0;
@@ -245,7 +342,7 @@ void insert_at(GroupFit& fit, const std::vector<int>& frames) {
       for (KeyValues& values : merged.values) values.slope_in.back() = values.slope_out.back() = 0;
     }
     const double interval = b - merged.layout.frames.back();
-    append_segment(merged, {interval, interval, {}});
+    append_segment(merged, {interval, interval, {}, 0});
   }
   fit = std::move(merged);
 }
@@ -337,7 +434,7 @@ void insert_until_unbiased(std::span<const ChannelTarget> channels, GroupFit& fi
     for (int k = 0; k + 1 < layout.key_count(); ++k) {
       const int a = layout.frames[k];
       const int b = layout.frames[k + 1];
-      if (b - a < 4 || fit.hold[k]) continue;
+      if (b - a < 4 || fit.still[k]) continue;
       const auto at = std::max_element(worst.begin() + a + 2, worst.begin() + b - 1);
       if (*at > options.bias_sigmas) inserts.push_back(static_cast<int>(at - worst.begin()));
     }
@@ -364,10 +461,12 @@ void erase_key(GroupFit& fit, int position) {
   erase(layout.out_handle, position);
   erase(layout.in_handle, position);
   erase(layout.parameters, position);
+  erase(fit.still, position);
   const int merged = position - 1;
   layout.out_handle[merged] = layout.in_handle[merged] =
       layout.frames[merged + 1] - layout.frames[merged];
   layout.parameters[merged].clear();
+  fit.still[merged] = 0;
 }
 
 // One pass of key removal, left to right. A key that is neither mandatory nor a hold goes when
@@ -439,6 +538,98 @@ bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
   return removed;
 }
 
+// A copy of keys [first, last] of `fit` and the segments between them.
+GroupFit window_of(const GroupFit& fit, int first, int last) {
+  GroupFit window;
+  window.values.resize(fit.values.size());
+  for (int k = first; k <= last; ++k) {
+    append_key(window, fit, k);
+    if (k < last) append_segment(window, segment_of(fit, k));
+  }
+  return window;
+}
+
+// The weight of a channel's squared residual: one over its noise variance, the jitter floored
+// at a quarter of the tolerance so that clean channels do not ask for a key per sample.
+double noise_weight(const ChannelTarget& channel) {
+  const double noise = std::max(channel.jitter, 0.25 * channel.tolerance);
+  return noise > 0 ? 1.0 / (noise * noise) : 0.0;
+}
+
+// The group's squared residual over the window in noise variances: a chi-square with a degree
+// of freedom per frame where the curve is right.
+double scaled_residual(std::span<const ChannelTarget> channels, const GroupFit& fit) {
+  const int last = fit.layout.key_count() - 1;
+  const int base = fit.layout.frames[0];
+  std::vector<double> curve(fit.layout.frames[last] - base + 1);
+  double sum = 0;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    evaluate_layout(fit.layout, fit.values[c], 0, last, curve);
+    double channel_sum = 0;
+    for (std::size_t i = 0; i < curve.size(); ++i) {
+      const double r = channels[c].data[base + i] - curve[i];
+      channel_sum += r * r;
+    }
+    sum += channel_sum * noise_weight(channels[c]);
+  }
+  return sum;
+}
+
+// Inserts keys where the data carry more motion than noise, as model selection by Mallows'
+// Cp does: a key is added to a segment when the best of its candidate frames lowers the
+// scaled residual of a local refit by more than `key_penalty` per channel. For noise alone a
+// key lowers it by about 2 (its value and slope), more where the position is picked as the
+// best of many, so a penalty of several units keeps the curve off the noise; the fewest keys
+// within a loose tolerance may cut corners of the motion, and this puts them back.
+void insert_while_informative(std::span<const ChannelTarget> channels, GroupFit& fit,
+                              const SelectionOptions& options) {
+  const KeyLayout& layout = fit.layout;
+  const double penalty = options.key_penalty * static_cast<double>(channels.size());
+  const int window = std::max(3, options.bias_window);
+  std::vector<double> curve;
+  for (int round = 0; round < 50; ++round) {
+    const int frames = layout.frames.back() + 1;
+    // Candidate frames: where the residual's mean over a short window is furthest from zero.
+    std::vector<double> bias(frames, 0.0);
+    curve.resize(frames);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, curve);
+      const double weight = std::sqrt(noise_weight(channels[c]));
+      double sum = 0;
+      for (int f = 0; f < frames; ++f) {
+        sum += channels[c].data[f] - curve[f];
+        if (f >= window) sum -= channels[c].data[f - window] - curve[f - window];
+        if (f + 1 >= window) {
+          const int centre = f - window / 2;
+          bias[centre] = std::max(bias[centre], std::abs(sum) * weight);
+        }
+      }
+    }
+    std::vector<int> inserts;
+    for (int k = 0; k + 1 < layout.key_count(); ++k) {
+      const int a = layout.frames[k];
+      const int b = layout.frames[k + 1];
+      if (b - a < 4 || fit.still[k]) continue;
+      const int candidate = static_cast<int>(
+          std::max_element(bias.begin() + a + 2, bias.begin() + b - 1) - bias.begin());
+      const int first = std::max(0, k - 1);
+      const int last = std::min(layout.key_count() - 1, k + 2);
+      GroupFit before = window_of(fit, first, last);
+      refit(channels, before, 0, last - first, true);
+      GroupFit after = before;
+      insert_at(after, {candidate});
+      refit(channels, after, 0, last - first + 1, true);
+      if (scaled_residual(channels, before) - scaled_residual(channels, after) > penalty) {
+        inserts.push_back(candidate);
+      }
+    }
+    if (inserts.empty()) break;
+    insert_at(fit, inserts);
+    refit(channels, fit, 0, layout.key_count() - 1, false);
+    insert_until_within(channels, fit);
+  }
+}
+
 GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int frame_count,
                                const SelectionOptions& options, double margin) {
   GroupFit fit;
@@ -460,7 +651,8 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
       mandatory.push_back(jump + 1);
     }
   }
-  const auto spans = still_spans(channels, frame_count, options.min_hold_frames);
+  const auto spans =
+      still_spans(channels, frame_count, options.min_hold_frames, options.bias_window);
   for (const auto& span : spans) {
     mandatory.push_back(span[0]);
     mandatory.push_back(span[1]);
@@ -490,6 +682,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
   layout.set_uniform_handles();
   const int keys = layout.key_count();
   fit.hold.assign(keys, 0);
+  fit.still.assign(keys - 1, 0);
   for (KeyValues& values : fit.values) {
     values.value.assign(keys, 0.0);
     values.slope_in.assign(keys, 0.0);
@@ -501,6 +694,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
                          layout.frames.begin());
     const int b = a + 1;
     fit.hold[a] = fit.hold[b] = 1;
+    fit.still[a] = 1;
     for (std::size_t c = 0; c < channels.size(); ++c) {
       const auto data = channels[c].data.subspan(span[0], span[1] - span[0] + 1);
       const auto [lo, hi] = std::minmax_element(data.begin(), data.end());
@@ -520,6 +714,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
   refit(channels, global, 0, layout.key_count() - 1, false);
   if (worst_ratio(channels, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
   if (options.bias_sigmas > 0) insert_until_unbiased(channels, fit, options);
+  if (options.key_penalty > 0) insert_while_informative(channels, fit, options);
   return fit;
 }
 

@@ -31,12 +31,16 @@ struct SelectionOptions {
   // look like noise, not like motion the curve missed. 0 = off. Default 0.
   double bias_sigmas = 0.0;
   int bias_window = 9;
+  // When positive, keys are added while one lowers the group's squared residual, in units of
+  // each channel's noise variance, by more than this per channel (Mallows' Cp). 0 = off.
+  double key_penalty = 0.0;
 };
 
 struct GroupFit {
   KeyLayout layout;
-  std::vector<KeyValues> values;    // per channel of the group
-  std::vector<unsigned char> hold;  // per key: ends a still span of every channel
+  std::vector<KeyValues> values;     // per channel of the group
+  std::vector<unsigned char> hold;   // per key: ends a still span of every channel
+  std::vector<unsigned char> still;  // per segment: a still span (a hold) of every channel
 };
 
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,

@@ -186,13 +186,17 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   selection.weighted = options.curve == CurveModel::weighted;
   // A hold is a still span of a quarter second or more.
   selection.min_hold_frames = std::max(8, static_cast<int>(std::lround(0.25 / target.frame_time)));
+  // Residual means (hold and bias tests) are taken over windows of 75 ms.
+  selection.bias_window = std::max(5, static_cast<int>(std::lround(0.075 / target.frame_time)));
   // With an automatic tolerance the aim is the clean motion: the residual must also look
-  // like noise.
+  // like noise, and a key goes wherever it explains more than noise would (6 noise variances
+  // per channel; measured on cmu_131 with known noise, 4 to 10 end within 2% in error, lower
+  // values follow the noise).
   const bool automatic_rotation = !options.rotation_tolerance && !options.joint_tolerance;
   const bool automatic_translation = !options.translation_tolerance && !options.joint_tolerance;
   if (automatic_rotation && automatic_translation) {
     selection.bias_sigmas = 3.0;
-    selection.bias_window = std::max(5, static_cast<int>(std::lround(0.075 / target.frame_time)));
+    selection.key_penalty = 6.0;
   }
   std::vector<fit::GroupFit> fits(groups.size());
   auto fit_groups = [&](const std::vector<int>& which) {
