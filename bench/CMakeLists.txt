@@ -20,6 +20,13 @@ target_link_libraries(keyfit_quality PRIVATE keyfit_baselines CLI11::CLI11
                                              nlohmann_json::nlohmann_json keyfit_warnings)
 target_compile_definitions(keyfit_quality PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
 
+# The filtering benchmark: keyfit's default method against Butterworth and Savitzky-Golay
+# filters on clips with noise of known size added (filtering.cpp).
+# Run: build/bench/keyfit_filtering --help
+add_executable(keyfit_filtering filtering.cpp)
+target_link_libraries(keyfit_filtering PRIVATE keyfit_core CLI11::CLI11 keyfit_warnings)
+target_compile_definitions(keyfit_filtering PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
+
 # The baselines' tests. tests/CMakeLists.txt also compiles tests/baselines_test.cpp into
 # keyfit_tests (it takes every *_test.cpp), where the file is empty without
 # KEYFIT_BASELINE_TESTS; here it is built against keyfit_baselines.
