@@ -8,13 +8,17 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "keyfit/fit/filters.h"
 #include "keyfit/io/bvh.h"
+#include "keyfit/rotation.h"
 #include "test_support.h"
 
 namespace keyfit {
@@ -584,6 +588,157 @@ TEST(Cli, ReduceRefusesTheSameOutputSpelledTwoWays) {
   const ScopedWorkingFolder working_folder(dir);
   expect_usage_error({"reduce", "good.bvh", "-o", "k.json", "-o", "./k.json"});
   EXPECT_EQ(listing(dir), std::vector<std::string>{"good.bvh"});
+}
+
+// ---------------------------------------------------------------------------------------
+// reduce: the default method's preparation of the data (--lowpass, --lowpass-order, --despike)
+
+// The keys of every channel in a key file.
+std::size_t key_count(const fs::path& keys) {
+  const nlohmann::json document = nlohmann::json::parse(read_file(keys));
+  std::size_t count = 0;
+  for (const nlohmann::json& channel : document.at("channels")) {
+    count += channel.at("keys").size();
+  }
+  return count;
+}
+
+// Runs `keyfit reduce input -o output` with more options, expecting success.
+RunResult reduce_ok(const fs::path& input, const fs::path& output,
+                    const std::vector<std::string>& options) {
+  std::vector<std::string> arguments = {"reduce", input.string(), "-o", output.string()};
+  arguments.insert(arguments.end(), options.begin(), options.end());
+  const RunResult run = run_keyfit(arguments);
+  EXPECT_EQ(run.exit_code, 0) << describe(run);
+  EXPECT_EQ(run.err, "");
+  return run;
+}
+
+// The fitted curves stay within the tolerances of the input low-passed as asked: the cutoff
+// and the order reach the fit, and the tolerance is measured against the filtered data.
+TEST(Cli, ReduceLowpassFitsTheFilteredData) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = write_sample(dir, "1", "walk.bvh");
+  Result<Clip> clip = bvh::read_file(input);
+  ASSERT_TRUE(clip) << clip.error().message;
+  ASSERT_DOUBLE_EQ(1 / clip->frame_time, 120);
+  unwrap_rotations(*clip);
+  const std::vector<std::string> tolerances = {"-q", "--rotation-tolerance", "0.5",
+                                               "--translation-tolerance", "0.2"};
+  auto with = [&](std::vector<std::string> more) {
+    more.insert(more.begin(), tolerances.begin(), tolerances.end());
+    return more;
+  };
+  reduce_ok(input, dir / "plain.json", tolerances);
+  reduce_ok(input, dir / "lowpass.json",
+            with({"--lowpass", "6", "-o", (dir / "lowpass.bvh").string()}));
+  reduce_ok(input, dir / "order2.json",
+            with({"--lowpass", "6", "--lowpass-order", "2", "-o", (dir / "order2.bvh").string()}));
+  const std::string plain = read_file(dir / "plain.json");
+  EXPECT_NE(read_file(dir / "lowpass.json"), plain);
+  EXPECT_NE(read_file(dir / "order2.json"), plain);
+  EXPECT_NE(read_file(dir / "order2.json"), read_file(dir / "lowpass.json"));
+
+  for (const auto& [name, order] : {std::pair{"lowpass.bvh", 4}, std::pair{"order2.bvh", 2}}) {
+    SCOPED_TRACE(name);
+    Result<Clip> fitted = bvh::read_file(dir / name);
+    ASSERT_TRUE(fitted) << fitted.error().message;
+    ASSERT_EQ(fitted->channel_count(), clip->channel_count());
+    ASSERT_EQ(fitted->frame_count, clip->frame_count);
+    double filtered_away = 0;  // how far the filter moved the data
+    for (int c = 0; c < clip->channel_count(); ++c) {
+      Result<std::vector<double>> target = butterworth_lowpass(clip->channel(c), 6, 120, order);
+      ASSERT_TRUE(target) << target.error().message;
+      const double tolerance = clip->channel_kind(c) == ChannelKind::rotation ? 0.5 : 0.2;
+      for (int f = 0; f < clip->frame_count; ++f) {
+        ASSERT_LE(std::abs(fitted->channel(c)[f] - (*target)[f]), tolerance * (1 + 1e-9))
+            << clip->channel_label(c) << " frame " << f;
+        filtered_away = std::max(filtered_away, std::abs((*target)[f] - clip->channel(c)[f]));
+      }
+    }
+    EXPECT_GT(filtered_away, 0.5);
+  }
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"lowpass.bvh", "lowpass.json", "order2.bvh",
+                                                    "order2.json", "plain.json", "walk.bvh"}));
+}
+
+TEST(Cli, ReduceRejectsImpossibleLowpassSettings) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = write_sample(dir, "1", "walk.bvh");  // 120 fps: Nyquist at 60 Hz
+  const std::string hint = "Run 'keyfit reduce --help' for usage.\n";
+  // CLI11's check of a positive number, which spells out the largest double in full.
+  const std::string positive =
+      " not in range 0.000000 to " + std::to_string(std::numeric_limits<double>::max()) + "\n";
+  struct Case {
+    std::vector<std::string> options;
+    int exit_code;
+    std::string err;
+  };
+  const std::vector<Case> cases = {
+      {{"--lowpass", "0"}, 2, "keyfit: error: --lowpass: Value 0" + positive + hint},
+      {{"--lowpass", "-1"}, 2, "keyfit: error: --lowpass: Value -1" + positive + hint},
+      // Only the fit knows the frame rate: a failure of the run (1), not a usage error.
+      {{"--lowpass", "100"},
+       1,
+       "keyfit: error: " + input.string() +
+           ": Butterworth cutoff must be above 0 Hz and below the Nyquist frequency 60 Hz (half "
+           "the sample rate 120 Hz), got 100 Hz\n"},
+      {{"--lowpass-order", "9"},
+       2,
+       "keyfit: error: --lowpass-order: Value 9 not in range 1 to 8\n" + hint},
+      {{"--lowpass", "6", "--lowpass-order", "0"},
+       2,
+       "keyfit: error: --lowpass-order: Value 0 not in range 1 to 8\n" + hint},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> arguments = {
+        "reduce", input.string(), "-o", (dir / "k.json").string(), "-o", (dir / "f.bvh").string()};
+    arguments.insert(arguments.end(), c.options.begin(), c.options.end());
+    const RunResult run = run_keyfit(arguments);
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, c.exit_code);
+    EXPECT_EQ(run.err, c.err);
+    EXPECT_EQ(run.out, "");
+    EXPECT_EQ(listing(dir), std::vector<std::string>{"walk.bvh"});
+  }
+}
+
+// One joint turning through a sine with capture-like noise, at 120 fps, and 40 degrees added
+// to Zrotation at three isolated frames.
+std::string spiky_bvh() {
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  std::vector<std::vector<double>> values(3, std::vector<double>(240));
+  for (int f = 0; f < 240; ++f) {
+    values[0][f] = 30 * std::sin(2 * M_PI * f / 240) + noise(random);
+    values[1][f] = 10 * std::cos(2 * M_PI * f / 200) + noise(random);
+    values[2][f] = noise(random);
+  }
+  for (int f : {50, 120, 190}) values[0][f] += 40;
+  using enum ChannelType;
+  return bvh::format(testing::one_joint_clip({z_rotation, x_rotation, y_rotation}, values));
+}
+
+TEST(Cli, ReduceDespikeReplacesSingleFrameSpikes) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "spiky.bvh";
+  write_file(input, spiky_bvh());
+  const RunResult plain = reduce_ok(input, dir / "plain.json", {"--rotation-tolerance", "1"});
+  EXPECT_EQ(plain.out.find("despiked:"), std::string::npos);
+  const RunResult despiked =
+      reduce_ok(input, dir / "despiked.json", {"--rotation-tolerance", "1", "--despike"});
+  EXPECT_NE(despiked.out.find("\ndespiked:      3 samples\n"), std::string::npos) << despiked.out;
+  // Each spike cost the plain fit at least one key.
+  EXPECT_LE(key_count(dir / "despiked.json") + 3, key_count(dir / "plain.json"));
+}
+
+TEST(Cli, ReduceDespikeFindsNoSpikesInTheSample) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = write_sample(dir, "1", "walk.bvh");
+  reduce_ok(input, dir / "plain.json", {"-q"});
+  const RunResult run = reduce_ok(input, dir / "despiked.json", {"-q", "--despike"});
+  EXPECT_NE(run.out.find("\ndespiked:      0 samples\n"), std::string::npos) << run.out;
+  EXPECT_EQ(read_file(dir / "despiked.json"), read_file(dir / "plain.json"));
 }
 
 }  // namespace

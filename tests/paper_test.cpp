@@ -229,22 +229,15 @@ TEST(PaperMethod, FastPathGivesTheSameOptimumOnRealData) {
 }
 
 TEST(PaperMethod, ClipFitIsTheSameForAnyThreadCount) {
-  Clip clip;
-  clip.skeleton.joints.push_back(
-      {"root",
-       -1,
-       {0, 0, 0},
-       {ChannelType::x_position, ChannelType::y_position, ChannelType::z_position,
-        ChannelType::z_rotation, ChannelType::x_rotation, ChannelType::y_rotation}});
-  finalize_skeleton(clip.skeleton);
-  clip.frame_count = 150;
-  clip.frame_time = 1.0 / 60;
   std::mt19937_64 random(2);
   std::normal_distribution<double> noise(0.0, 0.2);
+  std::vector<std::vector<double>> values(6, std::vector<double>(150));
   for (int c = 0; c < 6; ++c) {
-    for (int f = 0; f < 150; ++f)
-      clip.samples.push_back(5 * std::sin(0.04 * f * (c + 1)) + noise(random));
+    for (int f = 0; f < 150; ++f) values[c][f] = 5 * std::sin(0.04 * f * (c + 1)) + noise(random);
   }
+  using enum ChannelType;
+  const Clip clip = testing::one_joint_clip(
+      {x_position, y_position, z_position, z_rotation, x_rotation, y_rotation}, values, 1.0 / 60);
   PaperOptions one;
   one.threads = 1;
   PaperOptions two;

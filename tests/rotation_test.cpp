@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include "test_support.h"
+
 namespace keyfit {
 namespace {
 
@@ -65,21 +67,15 @@ TEST(Rotation, UnwrapPropertiesOnRandomWrappedWalks) {
 }
 
 TEST(Rotation, UnwrapRotationsLeavesTranslationsAlone) {
-  Clip clip;
-  Joint root;
-  root.name = "Hips";
-  root.channels = {ChannelType::x_position, ChannelType::z_rotation, ChannelType::x_rotation,
-                   ChannelType::y_rotation, ChannelType::y_position, ChannelType::z_position};
-  clip.skeleton.joints.push_back(root);
-  finalize_skeleton(clip.skeleton);
-  clip.frame_count = 3;
-  clip.samples = {0,    300,  -300,   // x position
-                  170,  -170, 170,    // z rotation
-                  0,    359,  718,    // x rotation
-                  10,   20,   30,     // y rotation
-                  -179, 179,  -179,   // y position
-                  720,  0,    -720};  // z position
-  ASSERT_TRUE(validate_clip(clip).ok());
+  using enum ChannelType;
+  Clip clip = testing::one_joint_clip(
+      {x_position, z_rotation, x_rotation, y_rotation, y_position, z_position},
+      {{0, 300, -300},     // x position
+       {170, -170, 170},   // z rotation
+       {0, 359, 718},      // x rotation
+       {10, 20, 30},       // y rotation
+       {-179, 179, -179},  // y position
+       {720, 0, -720}});   // z position
   unwrap_rotations(clip);
   EXPECT_EQ(clip.samples, (std::vector<double>{0, 300, -300, 170, 190, 170, 0, -1, -2, 10, 20, 30,
                                                -179, 179, -179, 720, 0, -720}));

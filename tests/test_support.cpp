@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace keyfit::testing {
 
@@ -95,6 +96,36 @@ RunResult run_keyfit(const std::vector<std::string>& arguments) {
   result.out = read_file(out_path);
   result.err = read_file(err_path);
   return result;
+}
+
+Clip one_joint_clip(std::vector<ChannelType> channels,
+                    const std::vector<std::vector<double>>& channel_values, double frame_time) {
+  Clip clip;
+  Joint root;
+  root.name = "Root";
+  root.channels = std::move(channels);
+  clip.skeleton.joints.push_back(std::move(root));
+  finalize_skeleton(clip.skeleton);
+  clip.frame_time = frame_time;
+  const std::size_t channel_count = clip.skeleton.joints[0].channels.size();
+  if (channel_values.size() != channel_count) {
+    ADD_FAILURE() << "one_joint_clip: " << channel_count << " channels but "
+                  << channel_values.size() << " lists of samples";
+    return clip;
+  }
+  clip.frame_count = channel_values.empty() ? 0 : static_cast<int>(channel_values[0].size());
+  for (std::size_t c = 0; c < channel_values.size(); ++c) {
+    if (channel_values[c].size() != channel_values[0].size()) {
+      ADD_FAILURE() << "one_joint_clip: channel " << c << " has " << channel_values[c].size()
+                    << " samples, channel 0 has " << channel_values[0].size();
+      return clip;
+    }
+    clip.samples.insert(clip.samples.end(), channel_values[c].begin(), channel_values[c].end());
+  }
+  if (const Status valid = validate_clip(clip); !valid) {
+    ADD_FAILURE() << "one_joint_clip: " << valid.error().message;
+  }
+  return clip;
 }
 
 }  // namespace keyfit::testing

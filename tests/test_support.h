@@ -1,5 +1,5 @@
-// Shared helpers for the tests: where the real captures are, a scratch folder per test, and
-// running the keyfit program as a user would.
+// Shared helpers for the tests: where the real captures are, a scratch folder per test,
+// running the keyfit program as a user would, and small clips built by hand.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,6 +8,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "keyfit/clip.h"
 
 namespace keyfit::testing {
 
@@ -29,6 +31,15 @@ struct RunResult {
 };
 // Runs build/keyfit with the arguments (each passed as one word, no shell expansion).
 RunResult run_keyfit(const std::vector<std::string>& arguments);
+
+// A clip of a single root joint "Root" at the origin, without end site, whose channels are
+// `channels` in file order (3 or 6 of them, see clip.h), channel c holding the samples
+// channel_values[c]. Every channel has the same number of samples: the clip's frame count.
+// Adds a test failure (and returns what it could build) when the shapes disagree or the clip
+// breaks an invariant of clip.h.
+Clip one_joint_clip(std::vector<ChannelType> channels,
+                    const std::vector<std::vector<double>>& channel_values,
+                    double frame_time = 1.0 / 120);
 
 }  // namespace keyfit::testing
 

@@ -215,6 +215,47 @@ TEST(ToleranceFit, StillSpansStayExactlyStillWithoutOvershoot) {
   }
 }
 
+// Motions that arrive at speed and stop: the least-squares curve would swing past the hold's
+// value to meet the data before it; the key before a hold is limited so that the curve rises
+// into the hold monotonically. Random ease-in powers, speeds and noise, fixed seed.
+TEST(ToleranceFit, NoOvershootIntoAHold) {
+  std::mt19937_64 random(1);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  std::normal_distribution<double> gaussian(0, 1);
+  int holds = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const double speed = 0.2 + 2 * uniform(random);
+    const double power = 1 + 6 * uniform(random);
+    const double noise = 0.1 * uniform(random);
+    const int stop = 100 + static_cast<int>(50 * uniform(random));
+    std::vector<double> data(300);
+    for (int f = 0; f < 300; ++f) {
+      const double approach =
+          f < stop ? speed * stop * std::pow((stop - f) / double(stop), power) : 0;
+      data[f] = 50 - approach + noise * gaussian(random);
+    }
+    ToleranceOptions options;
+    if (trial % 2) options.rotation_tolerance = 0.5;
+    Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+    ASSERT_TRUE(fit.ok());
+    const auto& keys = fit->keyed.channels[0].keys;
+    // The first hold: two keys of one value with flat tangents.
+    for (std::size_t k = 1; k + 1 < keys.size(); ++k) {
+      if (keys[k].value != keys[k + 1].value || keys[k].out.value != 0) continue;
+      const double held = keys[k].value;
+      double data_max = -1e300;
+      for (int f = static_cast<int>(keys[k - 1].frame); f <= keys[k].frame; ++f)
+        data_max = std::max(data_max, data[f]);
+      if (data_max > held + fit->channels[0].tolerance) break;  // the data pass it: allowed
+      for (double t = keys[k - 1].frame; t <= keys[k].frame; t += 0.05)
+        ASSERT_LE(evaluate(keys, t), held + 1e-9) << "trial " << trial << " at " << t;
+      ++holds;
+      break;
+    }
+  }
+  EXPECT_GT(holds, 80);
+}
+
 TEST(ToleranceFit, PeaksKeepTheirHeight) {
   std::vector<double> data(300);
   for (int f = 0; f < 300; ++f) data[f] = 50 * std::exp(-0.5 * std::pow((f - 150) / 6.0, 2));

@@ -63,6 +63,13 @@ Result<std::vector<SecondOrderSection>> butterworth_sections(double cutoff_hz,
         "sample rate {} Hz), got {} Hz",
         nyquist, sample_rate_hz, cutoff_hz)};
   }
+  // Below a millionth of the sample rate the sections' poles round to 1 and the filter's gain
+  // to 0 / 0: no finite design exists in double precision.
+  if (cutoff_hz < 1e-6 * sample_rate_hz) {
+    return Error{fmt::format(
+        "Butterworth cutoff must be at least a millionth of the sample rate {} Hz, got {} Hz",
+        sample_rate_hz, cutoff_hz)};
+  }
   if (order < 1 || order > 8) {
     return Error{fmt::format("Butterworth order must be 1 to 8, got {}", order)};
   }

@@ -97,8 +97,8 @@ int farthest_reach(std::span<const ChannelTarget> channels, int a, int limit, do
 // Still spans of every channel: [first, last] pairs, at least min_frames long, with at least
 // `window` frames between two of them. A span is still when a constant explains it as well as
 // noise would, and within the tolerance:
-// - its raw samples stay within 90% of the tolerance of their mid-range, which the hold keys
-//   then take as their value;
+// - its raw samples stay within 90% of the tolerance of their mid-range (the hold keys take
+//   the span's mean, moved as little as needed to keep every sample within the tolerance);
 // - the means of its windows of `window` frames spread over at most six standard errors
 //   (noise / sqrt(window)) and the tolerance, and its end windows are within two standard
 //   errors of its mean (where motion starts or stops inside a span, the span is cut back);
@@ -260,6 +260,7 @@ void refit(std::span<const ChannelTarget> channels, GroupFit& fit, int first, in
            bool fix_ends) {
   FixedKeys fixed;
   fixed.fixed = fit.hold;
+  for (std::size_t k = 0; k < fit.pinned.size(); ++k) fixed.fixed[k] |= fit.pinned[k];
   if (fix_ends) {
     fixed.fixed[first] = 1;
     fixed.fixed[last] = 1;
@@ -288,6 +289,7 @@ void append_key(GroupFit& fit, const GroupFit& source, int k) {
   fit.layout.frames.push_back(source.layout.frames[k]);
   fit.layout.corner.push_back(source.layout.corner[k]);
   fit.hold.push_back(source.hold[k]);
+  fit.pinned.push_back(source.pinned[k]);
   fit.values.resize(source.values.size());
   for (std::size_t c = 0; c < source.values.size(); ++c) {
     fit.values[c].value.push_back(source.values[c].value[k]);
@@ -339,6 +341,7 @@ void insert_at(GroupFit& fit, const std::vector<int>& frames) {
       merged.layout.frames.back() = frame;
       merged.layout.corner.back() = 0;
       merged.hold.back() = 0;
+      merged.pinned.back() = 0;
       for (KeyValues& values : merged.values) values.slope_in.back() = values.slope_out.back() = 0;
     }
     const double interval = b - merged.layout.frames.back();
@@ -453,6 +456,7 @@ void erase_key(GroupFit& fit, int position) {
   erase(layout.frames, position);
   erase(layout.corner, position);
   erase(fit.hold, position);
+  erase(fit.pinned, position);
   for (KeyValues& values : fit.values) {
     erase(values.value, position);
     erase(values.slope_in, position);
@@ -630,6 +634,51 @@ void insert_while_informative(std::span<const ChannelTarget> channels, GroupFit&
   }
 }
 
+// Entering and leaving a hold, the curve stays on the side of the hold's value that the data
+// come from, unless the data themselves pass it by more than the tolerance. Where a segment
+// next to a hold swings past, the slope of its other key is limited so that the segment is
+// monotonic (with zero slope at the hold, a Hermite segment is monotonic in its parameter,
+// hence in frames, when handle * slope / (hold - value) is within [0, 3]); the key is then
+// pinned, the rest refitted, and keys are added where that broke the bound, until no segment
+// next to a hold swings past.
+void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit) {
+  KeyLayout& layout = fit.layout;
+  for (int round = 0; round < 50; ++round) {
+    bool pinned = false;
+    for (int k = 0; k + 1 < layout.key_count(); ++k) {
+      if (!fit.still[k]) continue;
+      for (const bool before : {true, false}) {
+        const int segment = before ? k - 1 : k + 1;
+        if (segment < 0 || segment + 1 >= layout.key_count() || fit.still[segment]) continue;
+        const int hold = before ? k : k + 1;
+        const int other = before ? k - 1 : k + 2;
+        const double handle = before ? layout.out_handle[segment] : layout.in_handle[segment];
+        for (std::size_t c = 0; c < channels.size(); ++c) {
+          KeyValues& values = fit.values[c];
+          const double held = values.value[hold];
+          const double gap = held - values.value[other];  // the way the data come from
+          double& slope = before ? values.slope_out[other] : values.slope_in[other];
+          const bool swings = gap != 0 ? handle * slope / gap > 3.0 : slope != 0;
+          if (!swings) continue;
+          double data_swing = 0;  // how far the data pass the hold's value, the far way
+          for (int f = layout.frames[segment]; f <= layout.frames[segment + 1]; ++f) {
+            const double x = channels[c].data[f] - held;
+            data_swing = std::max(data_swing, gap > 0 ? x : (gap < 0 ? -x : std::abs(x)));
+          }
+          if (data_swing > channels[c].tolerance) continue;
+          slope = gap != 0 ? std::clamp(handle * slope / gap, 0.0, 3.0) * gap / handle : 0.0;
+          if (!layout.corner[other]) values.slope_in[other] = values.slope_out[other] = slope;
+          fit.pinned[other] = 1;
+          pinned = true;
+        }
+      }
+    }
+    if (!pinned) break;
+    refit(channels, fit, 0, layout.key_count() - 1, false);
+    insert_until_within(channels, fit);
+  }
+}
+
 GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int frame_count,
                                const SelectionOptions& options, double margin) {
   GroupFit fit;
@@ -639,6 +688,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
     layout.frames = {0};
     layout.set_uniform_handles();
     fit.hold = {0};
+    fit.pinned = {0};
     refit(channels, fit, 0, 0, false);
     return fit;
   }
@@ -682,6 +732,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
   layout.set_uniform_handles();
   const int keys = layout.key_count();
   fit.hold.assign(keys, 0);
+  fit.pinned.assign(keys, 0);
   fit.still.assign(keys - 1, 0);
   for (KeyValues& values : fit.values) {
     values.value.assign(keys, 0.0);
@@ -697,8 +748,16 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
     fit.still[a] = 1;
     for (std::size_t c = 0; c < channels.size(); ++c) {
       const auto data = channels[c].data.subspan(span[0], span[1] - span[0] + 1);
+      // The mean, moved as little as needed to keep every sample within the tolerance (the
+      // span's range is at most 1.8 tolerances, so there is room).
       const auto [lo, hi] = std::minmax_element(data.begin(), data.end());
-      fit.values[c].value[a] = fit.values[c].value[b] = 0.5 * (*lo + *hi);
+      double mean = 0;
+      for (double x : data) mean += x;
+      mean /= static_cast<double>(data.size());
+      const double tolerance = channels[c].tolerance;
+      fit.values[c].value[a] = fit.values[c].value[b] =
+          std::clamp(mean, std::min(*hi - tolerance, 0.5 * (*lo + *hi)),
+                     std::max(*lo + tolerance, 0.5 * (*lo + *hi)));
     }
   }
   refit(channels, fit, 0, layout.key_count() - 1, false);
@@ -715,6 +774,7 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
   if (worst_ratio(channels, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
   if (options.bias_sigmas > 0) insert_until_unbiased(channels, fit, options);
   if (options.key_penalty > 0) insert_while_informative(channels, fit, options);
+  limit_overshoot(channels, fit);
   return fit;
 }
 

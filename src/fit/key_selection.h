@@ -38,9 +38,10 @@ struct SelectionOptions {
 
 struct GroupFit {
   KeyLayout layout;
-  std::vector<KeyValues> values;     // per channel of the group
-  std::vector<unsigned char> hold;   // per key: ends a still span of every channel
-  std::vector<unsigned char> still;  // per segment: a still span (a hold) of every channel
+  std::vector<KeyValues> values;      // per channel of the group
+  std::vector<unsigned char> hold;    // per key: ends a still span of every channel
+  std::vector<unsigned char> still;   // per segment: a still span (a hold) of every channel
+  std::vector<unsigned char> pinned;  // per key: slopes limited next to a hold, kept in refits
 };
 
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,

@@ -130,9 +130,13 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   result.channels.resize(channels);
 
   // The data the curves must stay close to.
+  // The jitter is the input's (after despiking), so that an automatic tolerance with a
+  // low-pass is the same as without: filtered data would show almost none.
+  std::vector<double> input_jitter(channels);
   for (int c = 0; c < channels; ++c) {
     std::span<double> values = target.channel(c);
     if (options.despike) result.channels[c].despiked = despike(values);
+    input_jitter[c] = estimate_jitter(values);
     if (options.lowpass_hz) {
       Result<std::vector<double>> filtered = butterworth_lowpass(
           values, *options.lowpass_hz, 1.0 / target.frame_time, options.lowpass_order);
@@ -151,7 +155,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   std::vector<std::vector<double>> slope_prior(channels);
   for (int c = 0; c < channels; ++c) {
     const auto values = target.channel(c);
-    const double jitter = estimate_jitter(values);
+    const double jitter = input_jitter[c];
     result.channels[c].jitter = jitter;
     const bool rotation = target.channel_kind(c) == ChannelKind::rotation;
     const std::optional<double>& given =
