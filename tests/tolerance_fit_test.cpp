@@ -243,12 +243,15 @@ TEST(ToleranceFit, NoOvershootIntoAHold) {
     for (std::size_t k = 1; k + 1 < keys.size(); ++k) {
       if (keys[k].value != keys[k + 1].value || keys[k].out.value != 0) continue;
       const double held = keys[k].value;
-      double data_max = -1e300;
+      // The side the curve comes from; it must not pass the hold's value to the other side
+      // unless the data do by more than the tolerance.
+      const double side = keys[k - 1].value < held ? 1.0 : -1.0;
+      double data_past = -1e300;
       for (int f = static_cast<int>(keys[k - 1].frame); f <= keys[k].frame; ++f)
-        data_max = std::max(data_max, data[f]);
-      if (data_max > held + fit->channels[0].tolerance) break;  // the data pass it: allowed
+        data_past = std::max(data_past, side * (data[f] - held));
+      if (data_past > fit->channels[0].tolerance) break;
       for (double t = keys[k - 1].frame; t <= keys[k].frame; t += 0.05)
-        ASSERT_LE(evaluate(keys, t), held + 1e-9) << "trial " << trial << " at " << t;
+        ASSERT_LE(side * (evaluate(keys, t) - held), 1e-9) << "trial " << trial << " at " << t;
       ++holds;
       break;
     }

@@ -679,8 +679,10 @@ void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit) {
   }
 }
 
-GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int frame_count,
-                               const SelectionOptions& options, double margin) {
+GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame_count,
+                              const SelectionOptions& options,
+                              const std::vector<std::array<int, 2>>& spans) {
+  const double margin = options.greedy_margin;
   GroupFit fit;
   fit.values.resize(channels.size());
   KeyLayout& layout = fit.layout;
@@ -701,8 +703,6 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
       mandatory.push_back(jump + 1);
     }
   }
-  const auto spans =
-      still_spans(channels, frame_count, options.min_hold_frames, options.bias_window);
   for (const auto& span : spans) {
     mandatory.push_back(span[0]);
     mandatory.push_back(span[1]);
@@ -782,7 +782,48 @@ GroupFit fit_group_with_margin(std::span<const ChannelTarget> channels, int fram
 
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
                    const SelectionOptions& options) {
-  return fit_group_with_margin(channels, frame_count, options, options.greedy_margin);
+  const auto spans =
+      still_spans(channels, frame_count, options.min_hold_frames, options.bias_window);
+  if (options.key_penalty <= 0 || spans.empty()) {
+    return fit_group_with_holds(channels, frame_count, options, spans);
+  }
+  // With noise-driven keys a hold is model selection too. The curve fitted without holds
+  // explains a span better than its mean does by about 2 noise variances per key it spends
+  // there when the span is noise (a key's value and slope), and by 3 or 4 more for the shape
+  // of a segment; slow motion hiding in the noise explains more. A hold is kept when the
+  // mean's squared residual, in noise variances, exceeds the free curve's by at most 4 plus 2
+  // per free key inside the span, per channel. Measured with known noise (cmu_131 with 0.5
+  // deg added; a still span with 0.5 deg noise): a looser bound flattens slow motion (0.238
+  // deg RMS against the clean clip at 6 plus 2 per key), a tighter one breaks true holds.
+  const GroupFit free = fit_group_with_holds(channels, frame_count, options, {});
+  const KeyLayout& layout = free.layout;
+  std::vector<double> curve(frame_count);
+  std::vector<double> scaled_gain(spans.size(), 0.0);  // hold's residual minus the free curve's
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    evaluate_layout(layout, free.values[c], 0, layout.key_count() - 1, curve);
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+      const auto data = channels[c].data.subspan(spans[i][0], spans[i][1] - spans[i][0] + 1);
+      double mean = 0;
+      for (double x : data) mean += x;
+      mean /= static_cast<double>(data.size());
+      double gain = 0;
+      for (int f = spans[i][0]; f <= spans[i][1]; ++f) {
+        const double x = channels[c].data[f];
+        gain += (x - mean) * (x - mean) - (x - curve[f]) * (x - curve[f]);
+      }
+      scaled_gain[i] += gain * noise_weight(channels[c]);
+    }
+  }
+  std::vector<std::array<int, 2>> kept;
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    const auto first = std::upper_bound(layout.frames.begin(), layout.frames.end(), spans[i][0]);
+    const auto last = std::lower_bound(layout.frames.begin(), layout.frames.end(), spans[i][1]);
+    const double inner_keys = static_cast<double>(std::max<std::ptrdiff_t>(0, last - first));
+    const double allowed = static_cast<double>(channels.size()) * (4.0 + 2.0 * inner_keys);
+    if (scaled_gain[i] <= allowed) kept.push_back(spans[i]);
+  }
+  if (kept.empty()) return free;
+  return fit_group_with_holds(channels, frame_count, options, kept);
 }
 
 }  // namespace keyfit::fit
