@@ -259,6 +259,51 @@ TEST(ToleranceFit, NoOvershootIntoAHold) {
   EXPECT_GT(holds, 80);
 }
 
+// A real corner (a V, as where a limb hits and rebounds) gets one key with separate in and
+// out tangents, for the channel that has it only; smooth channels sharing the key keep in and
+// out on one line.
+TEST(ToleranceFit, CornersGetBrokenTangentsOnlyWhereTheDataHaveThem) {
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<double> v_shape(241), smooth(241), other(241);
+  for (int f = 0; f <= 240; ++f) {
+    v_shape[f] = 30 - 0.4 * std::abs(f - 120) + noise(random);
+    smooth[f] = 10 * std::sin(f / 40.0) + noise(random);
+    other[f] = 0.001 * (f - 100) * (f - 100) + noise(random);
+  }
+  for (KeySharing sharing : {KeySharing::channel, KeySharing::joint}) {
+    ToleranceOptions options;
+    options.rotation_tolerance = 0.3;
+    options.keys = sharing;
+    const Clip clip = testing::one_joint_clip(
+        {ChannelType::z_rotation, ChannelType::x_rotation, ChannelType::y_rotation},
+        {v_shape, smooth, other});
+    Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+    ASSERT_TRUE(fit.ok());
+    expect_within_tolerance(clip, *fit, "corner");
+    const auto& corner_keys = fit->keyed.channels[0].keys;
+    // Two straight lines: the ends and the apex, give or take a frame of noise.
+    EXPECT_LE(corner_keys.size(), sharing == KeySharing::channel ? 3u : 12u);
+    int broken = 0;
+    for (const Key& key : corner_keys) {
+      const double in = key.in.value / key.in.frame;
+      const double out = key.out.value / key.out.frame;
+      if (std::abs(in - out) < 1e-9) continue;
+      ++broken;
+      EXPECT_NEAR(key.frame, 120, 1);
+      EXPECT_NEAR(in, 0.4, 0.02);
+      EXPECT_NEAR(out, -0.4, 0.02);
+    }
+    EXPECT_EQ(broken, 1);
+    for (int c : {1, 2}) {
+      for (const Key& key : fit->keyed.channels[c].keys) {
+        EXPECT_NEAR(key.in.value / key.in.frame, key.out.value / key.out.frame, 1e-12)
+            << "channel " << c << " frame " << key.frame;
+      }
+    }
+  }
+}
+
 TEST(ToleranceFit, PeaksKeepTheirHeight) {
   std::vector<double> data(300);
   for (int f = 0; f < 300; ++f) data[f] = 50 * std::exp(-0.5 * std::pow((f - 150) / 6.0, 2));

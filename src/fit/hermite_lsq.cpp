@@ -14,7 +14,6 @@ void KeyLayout::set_uniform_handles() {
     out_handle[k] = in_handle[k] = frames[k + 1] - frames[k];
   }
   parameters.assign(segments, {});
-  corner.resize(frames.size(), 0);
 }
 
 void KeyLayout::refresh_parameters(int k) {
@@ -116,7 +115,7 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
     if (!fixed.fixed.empty() && fixed.fixed[k]) continue;
     index[k][0] = n++;
     index[k][1] = n++;
-    index[k][2] = layout.corner[k] ? n++ : index[k][1];
+    index[k][2] = values.is_corner(k) ? n++ : index[k][1];
   }
   if (n == 0) return;
   BandedSystem system(n);
@@ -164,7 +163,7 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
     for (int s : {index[k][1], index[k][2]}) {
       system.at(s, s) += weight;
       system.rhs(s) += weight * prior;
-      if (!layout.corner[k]) break;
+      if (!values.is_corner(k)) break;
     }
     system.at(index[k][0], index[k][0]) += 1e-12;
   }

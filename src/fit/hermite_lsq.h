@@ -17,10 +17,9 @@ namespace keyfit::fit {
 
 // The fixed part of the problem: where keys are and how long the time handles are.
 struct KeyLayout {
-  std::vector<int> frames;            // strictly increasing key frames
-  std::vector<double> out_handle;     // per segment: frame part of the tangent leaving key k
-  std::vector<double> in_handle;      // per segment: frame part of the tangent entering key k+1
-  std::vector<unsigned char> corner;  // per key: separate in and out slopes
+  std::vector<int> frames;         // strictly increasing key frames
+  std::vector<double> out_handle;  // per segment: frame part of the tangent leaving key k
+  std::vector<double> in_handle;   // per segment: frame part of the tangent entering key k+1
   // Per segment, the parameter u of each of its frames when its handles are not at a third
   // (empty otherwise: then u is linear in the frame). Kept by refresh_parameters.
   std::vector<std::vector<double>> parameters;
@@ -37,6 +36,10 @@ struct KeyValues {
   std::vector<double> value;
   std::vector<double> slope_in;   // value per frame, arriving
   std::vector<double> slope_out;  // value per frame, leaving (== slope_in unless a corner)
+  // Per key: separate in and out slopes, where the channel's data have a corner. Empty: none.
+  std::vector<unsigned char> corner;
+
+  bool is_corner(int k) const { return !corner.empty() && corner[k]; }
 };
 
 // Keys whose value and slopes must not change (holds, and the borders of a local refit).

@@ -287,7 +287,6 @@ Segment segment_of(const GroupFit& fit, int k) {
 // Appends key k of `source` (frame, flags and every channel's values) to `fit`.
 void append_key(GroupFit& fit, const GroupFit& source, int k) {
   fit.layout.frames.push_back(source.layout.frames[k]);
-  fit.layout.corner.push_back(source.layout.corner[k]);
   fit.hold.push_back(source.hold[k]);
   fit.pinned.push_back(source.pinned[k]);
   fit.values.resize(source.values.size());
@@ -295,6 +294,7 @@ void append_key(GroupFit& fit, const GroupFit& source, int k) {
     fit.values[c].value.push_back(source.values[c].value[k]);
     fit.values[c].slope_in.push_back(source.values[c].slope_in[k]);
     fit.values[c].slope_out.push_back(source.values[c].slope_out[k]);
+    fit.values[c].corner.push_back(source.values[c].is_corner(k));
   }
 }
 
@@ -339,10 +339,12 @@ void insert_at(GroupFit& fit, const std::vector<int>& frames) {
       append_segment(merged, {interval, interval, {}, 0});
       append_key(merged, fit, k);
       merged.layout.frames.back() = frame;
-      merged.layout.corner.back() = 0;
       merged.hold.back() = 0;
       merged.pinned.back() = 0;
-      for (KeyValues& values : merged.values) values.slope_in.back() = values.slope_out.back() = 0;
+      for (KeyValues& values : merged.values) {
+        values.slope_in.back() = values.slope_out.back() = 0;
+        values.corner.back() = 0;
+      }
     }
     const double interval = b - merged.layout.frames.back();
     append_segment(merged, {interval, interval, {}, 0});
@@ -454,13 +456,13 @@ void erase_key(GroupFit& fit, int position) {
   auto erase = [position](auto& v, int at) { v.erase(v.begin() + at); };
   KeyLayout& layout = fit.layout;
   erase(layout.frames, position);
-  erase(layout.corner, position);
   erase(fit.hold, position);
   erase(fit.pinned, position);
   for (KeyValues& values : fit.values) {
     erase(values.value, position);
     erase(values.slope_in, position);
     erase(values.slope_out, position);
+    if (!values.corner.empty()) erase(values.corner, position);
   }
   erase(layout.out_handle, position);
   erase(layout.in_handle, position);
@@ -553,11 +555,18 @@ GroupFit window_of(const GroupFit& fit, int first, int last) {
   return window;
 }
 
-// The weight of a channel's squared residual: one over its noise variance, the jitter floored
-// at a quarter of the tolerance so that clean channels do not ask for a key per sample.
+// The weight of a channel's squared residual in the noise-driven tests: one over its noise
+// variance. A channel whose jitter is below the floor of its automatic tolerance is clean at
+// the file's precision: nothing there is noise to tell motion from, so it weighs nothing.
 double noise_weight(const ChannelTarget& channel) {
-  const double noise = std::max(channel.jitter, 0.25 * channel.tolerance);
-  return noise > 0 ? 1.0 / (noise * noise) : 0.0;
+  if (!channel.noisy || !(channel.jitter > 0)) return 0.0;
+  return 1.0 / (channel.jitter * channel.jitter);
+}
+
+// The number of channels that the noise-driven tests weigh.
+double noisy_channels(std::span<const ChannelTarget> channels) {
+  return static_cast<double>(std::count_if(channels.begin(), channels.end(),
+                                           [](const ChannelTarget& c) { return c.noisy; }));
 }
 
 // The group's squared residual over the window in noise variances: a chi-square with a degree
@@ -588,7 +597,8 @@ double scaled_residual(std::span<const ChannelTarget> channels, const GroupFit& 
 void insert_while_informative(std::span<const ChannelTarget> channels, GroupFit& fit,
                               const SelectionOptions& options) {
   const KeyLayout& layout = fit.layout;
-  const double penalty = options.key_penalty * static_cast<double>(channels.size());
+  const double penalty = options.key_penalty * noisy_channels(channels);
+  if (penalty <= 0) return;
   const int window = std::max(3, options.bias_window);
   std::vector<double> curve;
   for (int round = 0; round < 50; ++round) {
@@ -667,7 +677,7 @@ void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit) {
           }
           if (data_swing > channels[c].tolerance) continue;
           slope = gap != 0 ? std::clamp(handle * slope / gap, 0.0, 3.0) * gap / handle : 0.0;
-          if (!layout.corner[other]) values.slope_in[other] = values.slope_out[other] = slope;
+          if (!values.is_corner(other)) values.slope_in[other] = values.slope_out[other] = slope;
           fit.pinned[other] = 1;
           pinned = true;
         }
@@ -695,7 +705,7 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
     return fit;
   }
 
-  // Keys the data asks for: the ends, both sides of every jump, and the ends of holds.
+  // Keys the data asks for: the ends, both sides of every jump, the ends of holds, corners.
   std::vector<int> mandatory = {0, frame_count - 1};
   for (const ChannelTarget& channel : channels) {
     for (int jump : find_jumps(channel.data, 4.0, channel.jitter, 2 * channel.tolerance)) {
@@ -706,6 +716,22 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
   for (const auto& span : spans) {
     mandatory.push_back(span[0]);
     mandatory.push_back(span[1]);
+  }
+  // Corners of each channel (outside holds, whose keys are flat anyway): a key there, with
+  // separate in and out slopes for that channel only.
+  std::vector<std::vector<int>> corners(channels.size());
+  if (options.corner_window > 0) {
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      for (int frame : find_corners(channels[c].data, channels[c].jitter, channels[c].tolerance,
+                                    options.corner_window)) {
+        const bool in_hold = std::any_of(spans.begin(), spans.end(), [&](const auto& span) {
+          return span[0] <= frame && frame <= span[1];
+        });
+        if (in_hold) continue;
+        corners[c].push_back(frame);
+        mandatory.push_back(frame);
+      }
+    }
   }
   std::sort(mandatory.begin(), mandatory.end());
   mandatory.erase(std::unique(mandatory.begin(), mandatory.end()), mandatory.end());
@@ -738,6 +764,13 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
     values.value.assign(keys, 0.0);
     values.slope_in.assign(keys, 0.0);
     values.slope_out.assign(keys, 0.0);
+    values.corner.assign(keys, 0);
+  }
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    for (int frame : corners[c]) {
+      const auto at = std::lower_bound(layout.frames.begin(), layout.frames.end(), frame);
+      fit.values[c].corner[at - layout.frames.begin()] = 1;
+    }
   }
   for (const auto& span : spans) {
     const int a =
@@ -819,7 +852,7 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
     const auto first = std::upper_bound(layout.frames.begin(), layout.frames.end(), spans[i][0]);
     const auto last = std::lower_bound(layout.frames.begin(), layout.frames.end(), spans[i][1]);
     const double inner_keys = static_cast<double>(std::max<std::ptrdiff_t>(0, last - first));
-    const double allowed = static_cast<double>(channels.size()) * (4.0 + 2.0 * inner_keys);
+    const double allowed = noisy_channels(channels) * (4.0 + 2.0 * inner_keys);
     if (scaled_gain[i] <= allowed) kept.push_back(spans[i]);
   }
   if (kept.empty()) return free;

@@ -15,6 +15,9 @@ struct ChannelTarget {
   double tolerance = 0.0;           // largest allowed difference, in the channel's unit
   double jitter = 0.0;              // estimated noise deviation
   std::vector<double> slope_prior;  // per frame, value per frame
+  // The tolerance is a multiple of the jitter (automatic, above its floor): the residual can be
+  // told from noise, which the noise-driven tests (SelectionOptions::key_penalty) need.
+  bool noisy = false;
 };
 
 struct SelectionOptions {
@@ -26,6 +29,8 @@ struct SelectionOptions {
   double greedy_margin = 1.0;
   // Still spans at least this long become holds: two keys of equal value and zero slope.
   int min_hold_frames = 8;
+  // Half window of the corner detector (find_corners), in frames; 0 = no corner keys.
+  int corner_window = 8;
   // When positive, keys are added where the mean residual over `bias_window` frames is more
   // than this many of its standard errors (from the jitter) away from zero: the residual must
   // look like noise, not like motion the curve missed. 0 = off. Default 0.

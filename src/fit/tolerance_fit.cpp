@@ -147,6 +147,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
 
   // Tolerances: the user's, or a multiple of each channel's jitter.
   std::vector<double> tolerance(channels);
+  std::vector<unsigned char> noisy(channels, 0);  // automatic tolerance from the jitter
   // Gaussian noise of deviation s reaches about sqrt(2 ln N) s somewhere in N frames; a
   // tolerance below that would spend keys on the largest noise samples.
   const double automatic =
@@ -162,6 +163,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
         rotation ? options.rotation_tolerance : options.translation_tolerance;
     const double floor = rotation ? options.auto_rotation_floor : options.auto_translation_floor;
     tolerance[c] = given ? *given : std::max(floor, automatic * jitter);
+    noisy[c] = !given && automatic * jitter > floor;
     slope_prior[c] = filter(slope_kernel, values);
   }
   // A joint tolerance splits into channel tolerances by each joint's reach; they are
@@ -190,6 +192,10 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   selection.weighted = options.curve == CurveModel::weighted;
   // A hold is a still span of a quarter second or more.
   selection.min_hold_frames = std::max(8, static_cast<int>(std::lround(0.25 / target.frame_time)));
+  // Corners are looked for over 67 ms either side (8 frames at 120 fps): wide enough to see a
+  // corner rounded over a few frames, narrow enough that fast smooth motion is not one.
+  selection.corner_window =
+      std::max(4, static_cast<int>(std::lround(1.0 / 15 / target.frame_time)));
   // Residual means (hold and bias tests) are taken over windows of 75 ms.
   selection.bias_window = std::max(5, static_cast<int>(std::lround(0.075 / target.frame_time)));
   // With an automatic tolerance the aim is the clean motion: the residual must also look
@@ -208,8 +214,8 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
       const std::vector<int>& group = groups[which[i]];
       std::vector<fit::ChannelTarget> targets;
       for (int c : group) {
-        targets.push_back(
-            {target.channel(c), tolerance[c], result.channels[c].jitter, slope_prior[c]});
+        targets.push_back({target.channel(c), tolerance[c], result.channels[c].jitter,
+                           slope_prior[c], noisy[c] != 0});
       }
       fits[which[i]] = fit::fit_group(targets, frames, selection);
     });
