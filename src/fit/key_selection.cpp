@@ -439,8 +439,9 @@ void insert_until_unbiased(std::span<const ChannelTarget> channels, GroupFit& fi
     for (int k = 0; k + 1 < layout.key_count(); ++k) {
       const int a = layout.frames[k];
       const int b = layout.frames[k + 1];
-      if (b - a < 4 || fit.still[k]) continue;
-      const auto at = std::max_element(worst.begin() + a + 2, worst.begin() + b - 1);
+      const int gap = std::max(2, window / 2);  // as in insert_while_informative
+      if (b - a < 2 * gap || fit.still[k]) continue;
+      const auto at = std::max_element(worst.begin() + a + gap, worst.begin() + b - gap + 1);
       if (*at > options.bias_sigmas) inserts.push_back(static_cast<int>(at - worst.begin()));
     }
     if (inserts.empty()) break;
@@ -623,9 +624,12 @@ void insert_while_informative(std::span<const ChannelTarget> channels, GroupFit&
     for (int k = 0; k + 1 < layout.key_count(); ++k) {
       const int a = layout.frames[k];
       const int b = layout.frames[k + 1];
-      if (b - a < 4 || fit.still[k]) continue;
+      // No key nearer than half a window to another: there, a key fits a few noise samples
+      // rather than a motion the window can see.
+      const int gap = std::max(2, window / 2);
+      if (b - a < 2 * gap || fit.still[k]) continue;
       const int candidate = static_cast<int>(
-          std::max_element(bias.begin() + a + 2, bias.begin() + b - 1) - bias.begin());
+          std::max_element(bias.begin() + a + gap, bias.begin() + b - gap + 1) - bias.begin());
       const int first = std::max(0, k - 1);
       const int last = std::min(layout.key_count() - 1, k + 2);
       GroupFit before = window_of(fit, first, last);
@@ -794,7 +798,6 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
     }
   }
   refit(channels, fit, 0, layout.key_count() - 1, false);
-
   insert_until_within(channels, fit);
 
   // Remove keys where a local refit keeps the bound, in passes until none goes.
