@@ -304,6 +304,34 @@ TEST(ToleranceFit, CornersGetBrokenTangentsOnlyWhereTheDataHaveThem) {
   }
 }
 
+// With the automatic tolerance, a performer standing still under 0.5 degree jitter: the still
+// spans become exact holds over almost all of their frames (a few frames at their ends may
+// blend into the motion), while the motion between them is followed.
+TEST(ToleranceFit, StillSpansUnderJitterBecomeHoldsWithTheAutomaticTolerance) {
+  std::vector<double> clean(600);
+  for (int f = 0; f < 600; ++f) {
+    clean[f] = f < 200 ? 10 : f < 300 ? 10 + 20 * (1 - std::cos((f - 200) * M_PI / 100)) / 2 : 30;
+  }
+  std::mt19937_64 random(3);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  double flat = 0;
+  int still = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<double> data = clean;
+    for (double& v : data) v += noise(random);
+    Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), ToleranceOptions{});
+    ASSERT_TRUE(fit.ok());
+    const auto& keys = fit->keyed.channels[0].keys;
+    for (int f = 1; f < 600; ++f) {
+      ASSERT_NEAR(evaluate(keys, f), clean[f], 1.0) << "trial " << trial << " frame " << f;
+      if (f > 190 && f < 310) continue;
+      ++still;
+      if (evaluate(keys, f) == evaluate(keys, f - 1)) ++flat;
+    }
+  }
+  EXPECT_GT(flat / still, 0.85);
+}
+
 TEST(ToleranceFit, PeaksKeepTheirHeight) {
   std::vector<double> data(300);
   for (int f = 0; f < 300; ++f) data[f] = 50 * std::exp(-0.5 * std::pow((f - 150) / 6.0, 2));

@@ -823,14 +823,13 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
   if (options.key_penalty <= 0 || spans.empty()) {
     return fit_group_with_holds(channels, frame_count, options, spans);
   }
-  // With noise-driven keys a hold is model selection too. The curve fitted without holds
-  // explains a span better than its mean does by about 2 noise variances per key it spends
-  // there when the span is noise (a key's value and slope), and by 3 or 4 more for the shape
-  // of a segment; slow motion hiding in the noise explains more. A hold is kept when the
-  // mean's squared residual, in noise variances, exceeds the free curve's by at most 4 plus 2
-  // per free key inside the span, per channel. Measured with known noise (cmu_131 with 0.5
-  // deg added; a still span with 0.5 deg noise): a looser bound flattens slow motion (0.238
-  // deg RMS against the clean clip at 6 plus 2 per key), a tighter one breaks true holds.
+  // With noise-driven keys a hold is model selection too: it is kept when the curve fitted
+  // without holds explains its span better than the hold's mean by no more than the penalty
+  // of the keys that curve spends inside it, plus one for the freedom of its segment's shape
+  // (in noise variances, per noisy channel). Slow motion hiding in the noise then stays motion
+  // where the free curve needs it. Measured with known noise: a still span under 0.5 deg
+  // noise stays exactly flat over 93% of its frames (at 4 plus 2 per key: 56%, with cmu_131's
+  // slow motion flattened less).
   const GroupFit free = fit_group_with_holds(channels, frame_count, options, {});
   const KeyLayout& layout = free.layout;
   std::vector<double> curve(frame_count);
@@ -855,7 +854,7 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
     const auto first = std::upper_bound(layout.frames.begin(), layout.frames.end(), spans[i][0]);
     const auto last = std::lower_bound(layout.frames.begin(), layout.frames.end(), spans[i][1]);
     const double inner_keys = static_cast<double>(std::max<std::ptrdiff_t>(0, last - first));
-    const double allowed = noisy_channels(channels) * (4.0 + 2.0 * inner_keys);
+    const double allowed = options.key_penalty * noisy_channels(channels) * (1.0 + inner_keys);
     if (scaled_gain[i] <= allowed) kept.push_back(spans[i]);
   }
   if (kept.empty()) return free;
