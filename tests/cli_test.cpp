@@ -666,17 +666,34 @@ TEST(Cli, ReduceRejectsImpossibleLowpassSettings) {
   const fs::path dir = scratch_dir();
   const fs::path input = write_sample(dir, "1", "walk.bvh");  // 120 fps: Nyquist at 60 Hz
   const std::string hint = "Run 'keyfit reduce --help' for usage.\n";
-  // CLI11's check of a positive number, which spells out the largest double in full.
-  const std::string positive =
-      " not in range 0.000000 to " + std::to_string(std::numeric_limits<double>::max()) + "\n";
   struct Case {
     std::vector<std::string> options;
     int exit_code;
     std::string err;
   };
   const std::vector<Case> cases = {
-      {{"--lowpass", "0"}, 2, "keyfit: error: --lowpass: Value 0" + positive + hint},
-      {{"--lowpass", "-1"}, 2, "keyfit: error: --lowpass: Value -1" + positive + hint},
+      {{"--lowpass", "0"},
+       2,
+       "keyfit: error: --lowpass: expected a positive number, got 0\n" + hint},
+      {{"--lowpass", "-1"},
+       2,
+       "keyfit: error: --lowpass: expected a positive number, got -1\n" + hint},
+      {{"--lowpass", "nan"},
+       2,
+       "keyfit: error: --lowpass: expected a positive number, got nan\n" + hint},
+      {{"--lowpass", "inf"},
+       2,
+       "keyfit: error: --lowpass: expected a positive number, got inf\n" + hint},
+      {{"--lowpass-order", "2"}, 2, "keyfit: error: --lowpass-order needs --lowpass HZ\n" + hint},
+      {{"--method", "paper", "--lowpass", "6"},
+       2,
+       "keyfit: error: --lowpass applies to the default method, not to --method paper\n" + hint},
+      {{"--method", "paper", "--despike"},
+       2,
+       "keyfit: error: --despike applies to the default method, not to --method paper\n" + hint},
+      {{"--accuracy", "0.1"},
+       2,
+       "keyfit: error: --accuracy applies to --method paper, not to --method default\n" + hint},
       // Only the fit knows the frame rate: a failure of the run (1), not a usage error.
       {{"--lowpass", "100"},
        1,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <set>
 
@@ -31,7 +32,20 @@ struct ReduceOptions {
   std::string curve = "weighted";
   bool direct_evaluation = false;
   bool quiet = false;
+  // Options that only one method reads, to refuse them with the other.
+  std::vector<const CLI::Option*> default_only;
+  std::vector<const CLI::Option*> paper_only;
+  const CLI::Option* lowpass = nullptr;
+  const CLI::Option* lowpass_order = nullptr;
 };
+
+// The first option of `given` that was on the command line; null if none.
+const CLI::Option* first_given(const std::vector<const CLI::Option*>& given) {
+  for (const CLI::Option* option : given) {
+    if (option->count() > 0) return option;
+  }
+  return nullptr;
+}
 
 Result<OutputKind> output_kind(const std::string& output) {
   std::string extension = std::filesystem::path(output).extension().string();
@@ -147,6 +161,18 @@ void print_summary(const Reduction& reduction, const ClipError& error, double se
 }
 
 int run_reduce(ReduceOptions options) {
+  // An option the chosen method does not read is a mistake to report, not to ignore.
+  const bool paper_method = options.method == "paper";
+  if (const CLI::Option* stray =
+          first_given(paper_method ? options.default_only : options.paper_only)) {
+    return report_usage_error(
+        fmt::format("{} applies to {}, not to --method {}", stray->get_name(),
+                    paper_method ? "the default method" : "--method paper", options.method),
+        "reduce");
+  }
+  if (options.lowpass_order->count() > 0 && options.lowpass->count() == 0) {
+    return report_usage_error("--lowpass-order needs --lowpass HZ", "reduce");
+  }
   std::vector<OutputKind> kinds;
   std::set<std::string> seen;
   for (const std::string& output : options.outputs) {
@@ -243,7 +269,17 @@ Command add_reduce_command(CLI::App& app) {
       ->check(CLI::IsMember({"default", "paper"}));
   ToleranceOptions& tolerance = options->tolerance;
   auto* fitting = command->add_option_group("default method");
-  auto positive = CLI::PositiveNumber;
+  // CLI::PositiveNumber's message prints the largest double in full; this one says it plainly
+  // and also refuses nan and inf, which the library would refuse later with exit 1.
+  const CLI::Validator positive(
+      [](std::string& text) -> std::string {
+        double value = 0;
+        if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || !(value > 0)) {
+          return "expected a positive number, got " + text;
+        }
+        return {};
+      },
+      "POSITIVE");
   fitting
       ->add_option("--rotation-tolerance", tolerance.rotation_tolerance,
                    "Largest difference allowed at every frame on rotation channels, in degrees "
@@ -268,14 +304,18 @@ Command add_reduce_command(CLI::App& app) {
                    "handles at a third of the key interval (glTF, Unity, Unreal)")
       ->capture_default_str()
       ->check(CLI::IsMember({"weighted", "hermite"}));
-  fitting
-      ->add_option("--lowpass", tolerance.lowpass_hz,
-                   "Zero-phase Butterworth low-pass before fitting, cutoff in Hz; tolerances are "
-                   "then measured against the filtered data")
-      ->check(positive);
-  fitting->add_option("--lowpass-order", tolerance.lowpass_order, "Order of the low-pass filter")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 8));
+  options->lowpass =
+      fitting
+          ->add_option(
+              "--lowpass", tolerance.lowpass_hz,
+              "Zero-phase Butterworth low-pass before fitting, cutoff in Hz; tolerances are "
+              "then measured against the filtered data")
+          ->check(positive);
+  options->lowpass_order =
+      fitting
+          ->add_option("--lowpass-order", tolerance.lowpass_order, "Order of the low-pass filter")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 8));
   fitting->add_flag("--despike", tolerance.despike,
                     "Replace single-frame outliers (marker swaps) before fitting");
   PaperOptions& paper = options->paper;
@@ -348,6 +388,8 @@ Command add_reduce_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
   command->add_flag("-q,--quiet", options->quiet, "Print the summary without the channel table");
+  for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);
+  for (const CLI::Option* option : group->get_options()) options->paper_only.push_back(option);
   return {command, [options] { return run_reduce(*options); }};
 }
 
