@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "keyfit/fit/signal.h"
 
@@ -105,11 +106,13 @@ int farthest_reach(std::span<const ChannelTarget> channels, int a, int limit, do
 // - a cubic over the span removes less than 8 noise variances of squared residual (a
 //   chi-square with 3 degrees of freedom exceeds that one time in twenty), and the residual
 //   about the mean exceeds its expectation for noise by at most one standard deviation.
+// `loose` keeps only the range tests (window means within 8 standard errors): for the regions
+// of a wider set of channels, each of which then applies the strict tests to itself.
 // Holds are strict on purpose: flattening slow motion that hides in the noise costs more
 // (in error against the clean motion) than the keys a missed hold spends. The noise deviation
 // is the jitter, floored at a fifth of the tolerance for clean data.
 std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> channels, int frames,
-                                            int min_frames, int window) {
+                                            int min_frames, int window, bool loose = false) {
   window = std::clamp(window, 1, min_frames);
   // means[c][f]: the mean of frames f .. f + window - 1.
   std::vector<std::vector<double>> means;
@@ -130,12 +133,14 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
     noise.push_back(std::max(channel.jitter, 0.2 * channel.tolerance));
   }
   auto means_band = [&](std::size_t c) {
-    return std::min(channels[c].tolerance,
-                    6.0 * noise[c] / std::sqrt(static_cast<double>(window)) + 1e-12);
+    return std::min(
+        channels[c].tolerance,
+        (loose ? 8.0 : 6.0) * noise[c] / std::sqrt(static_cast<double>(window)) + 1e-12);
   };
   // The squared residual that a cubic removes over the constant, in noise variances: a
   // chi-square with 3 degrees of freedom when the span is noise about a constant.
   auto constant_explains = [&](int first, int last) {
+    if (loose) return true;
     const int n = last - first + 1;
     // Discrete orthogonal polynomials of degrees 1 to 3 over the span (Gram-Schmidt).
     std::vector<std::vector<double>> basis;
@@ -229,7 +234,7 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
     // by more than noise would put them (two standard errors): such ends are motion.
     int first = start;
     auto end_is_off = [&](int at) {
-      for (std::size_t c = 0; c < channels.size(); ++c) {
+      for (std::size_t c = 0; c < channels.size() && !loose; ++c) {
         const double mean = (prefix[c][last + 1] - prefix[c][first]) / (last - first + 1);
         if (std::abs(means[c][at] - mean) > 2.0 * noise[c] / std::sqrt(double(window))) return true;
       }
@@ -451,100 +456,6 @@ void insert_until_unbiased(std::span<const ChannelTarget> channels, GroupFit& fi
   }
 }
 
-// Removes key `position` from a (small) fit: its two segments merge into one with handles at a
-// third of the merged interval.
-void erase_key(GroupFit& fit, int position) {
-  auto erase = [position](auto& v, int at) { v.erase(v.begin() + at); };
-  KeyLayout& layout = fit.layout;
-  erase(layout.frames, position);
-  erase(fit.hold, position);
-  erase(fit.pinned, position);
-  for (KeyValues& values : fit.values) {
-    erase(values.value, position);
-    erase(values.slope_in, position);
-    erase(values.slope_out, position);
-    if (!values.corner.empty()) erase(values.corner, position);
-  }
-  erase(layout.out_handle, position);
-  erase(layout.in_handle, position);
-  erase(layout.parameters, position);
-  erase(fit.still, position);
-  const int merged = position - 1;
-  layout.out_handle[merged] = layout.in_handle[merged] =
-      layout.frames[merged + 1] - layout.frames[merged];
-  layout.parameters[merged].clear();
-  fit.still[merged] = 0;
-}
-
-// One pass of key removal, left to right. A key that is neither mandatory nor a hold goes when
-// a refit of its window (two keys either side, the window's ends fixed) keeps the bound; in
-// weighted mode a few time-handle shapes of the merged segment are tried. Each trial works on
-// a copy of its window and kept keys are appended to a new fit, so a pass costs linear time
-// in the clip's length. True when a key was removed.
-bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
-                  const std::vector<int>& mandatory, const SelectionOptions& options) {
-  const int keys = fit.layout.key_count();
-  if (keys < 3) return false;
-  GroupFit kept;
-  kept.values.resize(fit.values.size());
-  append_key(kept, fit, 0);
-  Segment pending = segment_of(fit, 0);  // from kept's last key to key k
-  bool removed = false;
-  for (int k = 1; k + 1 < keys; ++k) {
-    const bool fixed =
-        fit.hold[k] || std::binary_search(mandatory.begin(), mandatory.end(), fit.layout.frames[k]);
-    if (!fixed) {
-      GroupFit window;
-      window.values.resize(fit.values.size());
-      const int kept_last = kept.layout.key_count() - 1;
-      const int position = kept_last >= 1 ? 2 : 1;  // of key k in the window
-      if (position == 2) {
-        append_key(window, kept, kept_last - 1);
-        append_segment(window, segment_of(kept, kept_last - 1));
-      }
-      append_key(window, kept, kept_last);
-      append_segment(window, pending);
-      append_key(window, fit, k);
-      for (int j = k; j < std::min(keys - 1, k + 2); ++j) {
-        append_segment(window, segment_of(fit, j));
-        append_key(window, fit, j + 1);
-      }
-      erase_key(window, position);
-      const int last = window.layout.key_count() - 1;
-      refit(channels, window, 0, last, true);
-      double ratio = worst_ratio(channels, window, 0, last);
-      if (ratio > 1.0 && ratio < 2.0 && options.weighted) {
-        // Free time handles reshape the merged segment; try a few shapes.
-        const int merged = position - 1;
-        KeyLayout& layout = window.layout;
-        const double interval = layout.frames[merged + 1] - layout.frames[merged];
-        for (const auto& shape : kHandleShapes) {
-          layout.out_handle[merged] = shape[0] * interval;
-          layout.in_handle[merged] = shape[1] * interval;
-          layout.refresh_parameters(merged);
-          refit(channels, window, 0, last, true);
-          ratio = worst_ratio(channels, window, 0, last);
-          if (ratio <= 1.0) break;
-        }
-      }
-      if (ratio <= 1.0) {
-        copy_values(kept, kept_last, window, position - 1);
-        copy_values(fit, k + 1, window, position);
-        pending = segment_of(window, position - 1);
-        removed = true;
-        continue;
-      }
-    }
-    append_segment(kept, std::move(pending));
-    append_key(kept, fit, k);
-    pending = segment_of(fit, k);
-  }
-  append_segment(kept, std::move(pending));
-  append_key(kept, fit, keys - 1);
-  fit = std::move(kept);
-  return removed;
-}
-
 // A copy of keys [first, last] of `fit` and the segments between them.
 GroupFit window_of(const GroupFit& fit, int first, int last) {
   GroupFit window;
@@ -587,6 +498,108 @@ double scaled_residual(std::span<const ChannelTarget> channels, const GroupFit& 
     sum += channel_sum * noise_weight(channels[c]);
   }
   return sum;
+}
+
+// Removes key `position` from a (small) fit: its two segments merge into one with handles at a
+// third of the merged interval.
+void erase_key(GroupFit& fit, int position) {
+  auto erase = [position](auto& v, int at) { v.erase(v.begin() + at); };
+  KeyLayout& layout = fit.layout;
+  erase(layout.frames, position);
+  erase(fit.hold, position);
+  erase(fit.pinned, position);
+  for (KeyValues& values : fit.values) {
+    erase(values.value, position);
+    erase(values.slope_in, position);
+    erase(values.slope_out, position);
+    if (!values.corner.empty()) erase(values.corner, position);
+  }
+  erase(layout.out_handle, position);
+  erase(layout.in_handle, position);
+  erase(layout.parameters, position);
+  erase(fit.still, position);
+  const int merged = position - 1;
+  layout.out_handle[merged] = layout.in_handle[merged] =
+      layout.frames[merged + 1] - layout.frames[merged];
+  layout.parameters[merged].clear();
+  fit.still[merged] = 0;
+}
+
+// One pass of key removal, left to right. A key that is neither mandatory nor a hold goes when
+// a refit of its window (two keys either side, the window's ends fixed) keeps the bound; in
+// weighted mode a few time-handle shapes of the merged segment are tried. Each trial works on
+// a copy of its window and kept keys are appended to a new fit, so a pass costs linear time
+// in the clip's length. True when a key was removed.
+bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
+                  const std::vector<int>& mandatory, const SelectionOptions& options,
+                  double penalty) {
+  const int keys = fit.layout.key_count();
+  if (keys < 3) return false;
+  GroupFit kept;
+  kept.values.resize(fit.values.size());
+  append_key(kept, fit, 0);
+  Segment pending = segment_of(fit, 0);  // from kept's last key to key k
+  bool removed = false;
+  for (int k = 1; k + 1 < keys; ++k) {
+    const bool fixed =
+        fit.hold[k] || std::binary_search(mandatory.begin(), mandatory.end(), fit.layout.frames[k]);
+    if (!fixed) {
+      GroupFit window;
+      window.values.resize(fit.values.size());
+      const int kept_last = kept.layout.key_count() - 1;
+      const int position = kept_last >= 1 ? 2 : 1;  // of key k in the window
+      if (position == 2) {
+        append_key(window, kept, kept_last - 1);
+        append_segment(window, segment_of(kept, kept_last - 1));
+      }
+      append_key(window, kept, kept_last);
+      append_segment(window, pending);
+      append_key(window, fit, k);
+      for (int j = k; j < std::min(keys - 1, k + 2); ++j) {
+        append_segment(window, segment_of(fit, j));
+        append_key(window, fit, j + 1);
+      }
+      const double kept_residual = penalty > 0 ? scaled_residual(channels, window) : 0.0;
+      erase_key(window, position);
+      const int last = window.layout.key_count() - 1;
+      refit(channels, window, 0, last, true);
+      double ratio = worst_ratio(channels, window, 0, last);
+      if (ratio > 1.0 && ratio < 2.0 && options.weighted) {
+        // Free time handles reshape the merged segment; try a few shapes.
+        const int merged = position - 1;
+        KeyLayout& layout = window.layout;
+        const double interval = layout.frames[merged + 1] - layout.frames[merged];
+        for (const auto& shape : kHandleShapes) {
+          layout.out_handle[merged] = shape[0] * interval;
+          layout.in_handle[merged] = shape[1] * interval;
+          layout.refresh_parameters(merged);
+          refit(channels, window, 0, last, true);
+          ratio = worst_ratio(channels, window, 0, last);
+          if (ratio <= 1.0) break;
+        }
+      }
+      // With noise-driven keys (penalty > 0), a key also stays where it explains more than the
+      // penalty, in noise variances.
+      if (ratio <= 1.0 && penalty > 0 &&
+          scaled_residual(channels, window) - kept_residual > penalty) {
+        ratio = 2.0;
+      }
+      if (ratio <= 1.0) {
+        copy_values(kept, kept_last, window, position - 1);
+        copy_values(fit, k + 1, window, position);
+        pending = segment_of(window, position - 1);
+        removed = true;
+        continue;
+      }
+    }
+    append_segment(kept, std::move(pending));
+    append_key(kept, fit, k);
+    pending = segment_of(fit, k);
+  }
+  append_segment(kept, std::move(pending));
+  append_key(kept, fit, keys - 1);
+  fit = std::move(kept);
+  return removed;
 }
 
 // Inserts keys where the data carry more motion than noise, as model selection by Mallows'
@@ -744,10 +757,56 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
                        [&](const auto& span) { return span[0] == a && span[1] == b; });
   };
 
+  // With noise-driven keys the start is statistical: keys evenly spaced between the mandatory
+  // ones, at the spacing with the lowest Mallows' Cp (the squared residual in noise variances
+  // plus 2 per unknown, a value and a slope per key and channel), which estimates the error
+  // against the motion without the noise. The passes below then move keys where the motion
+  // asks. A tolerance-driven start would put keys at the largest noise samples instead.
+  const bool statistical = options.key_penalty > 0 && noisy_channels(channels) > 0;
+  const double removal_penalty = statistical ? options.key_penalty * noisy_channels(channels) : 0.0;
+  auto evenly_spaced = [&](double spacing) {
+    std::vector<int> frames = {0};
+    for (std::size_t m = 0; m + 1 < mandatory.size(); ++m) {
+      const int a = mandatory[m];
+      const int b = mandatory[m + 1];
+      const int pieces =
+          is_hold_segment(a, b) ? 1 : std::max(1, static_cast<int>(std::lround((b - a) / spacing)));
+      for (int i = 1; i <= pieces; ++i) {
+        frames.push_back(a + static_cast<int>(std::lround(double(b - a) * i / pieces)));
+      }
+    }
+    frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+    return frames;
+  };
+  if (statistical) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (double spacing : {4.0, 6.0, 8.0, 11.0, 16.0, 22.0, 32.0, 45.0, 64.0}) {
+      GroupFit trial;
+      trial.values.resize(channels.size());
+      trial.layout.frames = evenly_spaced(spacing);
+      trial.layout.set_uniform_handles();
+      const int n = trial.layout.key_count();
+      trial.hold.assign(n, 0);
+      trial.pinned.assign(n, 0);
+      trial.still.assign(n - 1, 0);
+      for (KeyValues& values : trial.values) {
+        values.value.assign(n, 0.0);
+        values.slope_in.assign(n, 0.0);
+        values.slope_out.assign(n, 0.0);
+        values.corner.assign(n, 0);
+      }
+      refit(channels, trial, 0, n - 1, false);
+      const double cp = scaled_residual(channels, trial) + 4.0 * n * noisy_channels(channels);
+      if (cp < lowest) {
+        lowest = cp;
+        layout.frames = std::move(trial.layout.frames);
+      }
+    }
+  }
   // Greedy: each segment as long as a free-ended fit allows. For segments with free ends this
   // gives the fewest keys; the coupling of neighbours is restored by the refits below.
-  layout.frames = {0};
-  for (std::size_t m = 0; m + 1 < mandatory.size(); ++m) {
+  if (!statistical) layout.frames = {0};
+  for (std::size_t m = 0; !statistical && m + 1 < mandatory.size(); ++m) {
     const int limit = mandatory[m + 1];
     int a = mandatory[m];
     if (is_hold_segment(a, limit)) {
@@ -802,7 +861,7 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
 
   // Remove keys where a local refit keeps the bound, in passes until none goes.
   for (int pass = 0; pass < 4; ++pass) {
-    if (!removal_pass(channels, fit, mandatory, options)) break;
+    if (!removal_pass(channels, fit, mandatory, options, removal_penalty)) break;
   }
   // A last global refit lowers the squared error; it is kept only if the bound still holds.
   GroupFit global = fit;
@@ -816,10 +875,28 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
 
 }  // namespace
 
+std::vector<std::array<int, 2>> find_still_spans(std::span<const ChannelTarget> channels,
+                                                 int frame_count, const SelectionOptions& options) {
+  return still_spans(channels, frame_count, options.min_hold_frames, options.bias_window,
+                     /*loose=*/true);
+}
+
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
-                   const SelectionOptions& options) {
-  const auto spans =
-      still_spans(channels, frame_count, options.min_hold_frames, options.bias_window);
+                   const SelectionOptions& options,
+                   const std::vector<std::array<int, 2>>* still_regions) {
+  auto spans = still_spans(channels, frame_count, options.min_hold_frames, options.bias_window);
+  if (still_regions) {
+    // Only the parts of the group's still spans where the wider set of channels is still too.
+    std::vector<std::array<int, 2>> within;
+    for (const auto& span : spans) {
+      for (const auto& region : *still_regions) {
+        const int first = std::max(span[0], region[0]);
+        const int last = std::min(span[1], region[1]);
+        if (last - first + 1 >= options.min_hold_frames) within.push_back({first, last});
+      }
+    }
+    spans = std::move(within);
+  }
   if (options.key_penalty <= 0 || spans.empty()) {
     return fit_group_with_holds(channels, frame_count, options, spans);
   }

@@ -208,16 +208,43 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
     selection.bias_sigmas = 3.0;
     selection.key_penalty = 6.0;
   }
+  auto targets_of = [&](const std::vector<int>& channels_of_group) {
+    std::vector<fit::ChannelTarget> targets;
+    for (int c : channels_of_group) {
+      targets.push_back({target.channel(c), tolerance[c], result.channels[c].jitter, slope_prior[c],
+                         noisy[c] != 0});
+    }
+    return targets;
+  };
+  // With keys per channel and the automatic tolerance (where stillness is a question of
+  // telling motion from noise), a channel holds still only where its whole joint looks still: a
+  // joint at rest is still in every channel, while one channel's slow drift inside its jitter
+  // can look still on its own. (Measured on cmu_131 with 0.5 deg / 0.3 units of noise added:
+  // 0.23 -> 0.21 deg and 0.13 -> 0.09 units RMS against the clean clip; a still joint under
+  // that noise stays exactly flat over 93% of its frames.)
+  std::vector<std::vector<std::array<int, 2>>> joint_still(target.skeleton.joints.size());
+  std::vector<int> joint_of(channels, -1);
+  const bool joint_holds = options.keys == KeySharing::channel && selection.key_penalty > 0;
+  if (joint_holds) {
+    const std::vector<std::vector<int>> joints = key_groups(target, KeySharing::joint);
+    std::vector<int> joint_index;
+    for (std::size_t j = 0; j < target.skeleton.joints.size(); ++j) {
+      if (!target.skeleton.joints[j].channels.empty()) joint_index.push_back(static_cast<int>(j));
+    }
+    parallel_for(static_cast<int>(joints.size()), options.threads, [&](int g) {
+      joint_still[joint_index[g]] = fit::find_still_spans(targets_of(joints[g]), frames, selection);
+    });
+    for (std::size_t g = 0; g < joints.size(); ++g) {
+      for (int c : joints[g]) joint_of[c] = joint_index[g];
+    }
+  }
   std::vector<fit::GroupFit> fits(groups.size());
   auto fit_groups = [&](const std::vector<int>& which) {
     parallel_for(static_cast<int>(which.size()), options.threads, [&](int i) {
       const std::vector<int>& group = groups[which[i]];
-      std::vector<fit::ChannelTarget> targets;
-      for (int c : group) {
-        targets.push_back({target.channel(c), tolerance[c], result.channels[c].jitter,
-                           slope_prior[c], noisy[c] != 0});
-      }
-      fits[which[i]] = fit::fit_group(targets, frames, selection);
+      const std::vector<std::array<int, 2>>* regions =
+          joint_holds && noisy[group[0]] ? &joint_still[joint_of[group[0]]] : nullptr;
+      fits[which[i]] = fit::fit_group(targets_of(group), frames, selection, regions);
     });
   };
   std::vector<int> all(groups.size());
