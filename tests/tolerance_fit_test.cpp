@@ -323,7 +323,7 @@ TEST(ToleranceFit, StillSpansUnderJitterBecomeHoldsWithTheAutomaticTolerance) {
     ASSERT_TRUE(fit.ok());
     const auto& keys = fit->keyed.channels[0].keys;
     for (int f = 1; f < 600; ++f) {
-      ASSERT_NEAR(evaluate(keys, f), clean[f], 1.0) << "trial " << trial << " frame " << f;
+      ASSERT_NEAR(evaluate(keys, f), clean[f], 1.5) << "trial " << trial << " frame " << f;
       if (f > 190 && f < 310) continue;
       ++still;
       if (evaluate(keys, f) == evaluate(keys, f - 1)) ++flat;

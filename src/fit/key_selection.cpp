@@ -101,16 +101,18 @@ int farthest_reach(std::span<const ChannelTarget> channels, int a, int limit, do
 // - its raw samples stay within 90% of the tolerance of their mid-range (the hold keys take
 //   the span's mean, moved as little as needed to keep every sample within the tolerance);
 // - the means of its windows of `window` frames spread over at most six standard errors
-//   (noise / sqrt(window)) and the tolerance, and its end windows are within two standard
-//   errors of its mean (where motion starts or stops inside a span, the span is cut back);
-// - a cubic over the span removes less than 8 noise variances of squared residual (a
-//   chi-square with 3 degrees of freedom exceeds that one time in twenty), and the residual
-//   about the mean exceeds its expectation for noise by at most one standard deviation.
+//   (noise / sqrt(window); eight once the span grows) and the tolerance, and its end windows
+//   are within three standard errors of its mean (where motion starts or stops inside a
+//   span, the span is cut back);
+// - a cubic over the span removes less than 11.3 noise variances of squared residual (a
+//   chi-square with 3 degrees of freedom exceeds that one time in a hundred), and the
+//   residual about the mean exceeds its expectation for noise by at most two standard
+//   deviations, with a quarter more variance allowed for the error of the jitter estimate.
 // `loose` keeps only the range tests (window means within 8 standard errors): for the regions
 // of a wider set of channels, each of which then applies the strict tests to itself.
 // Holds are strict on purpose: flattening slow motion that hides in the noise costs more
 // (in error against the clean motion) than the keys a missed hold spends. The noise deviation
-// is the jitter, floored at a fifth of the tolerance for clean data.
+// is the jitter, floored at the data's rounding.
 std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> channels, int frames,
                                             int min_frames, int window, bool loose = false) {
   window = std::clamp(window, 1, min_frames);
@@ -130,12 +132,18 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
     std::vector<double> sums(frames + 1, 0.0);
     for (int f = 0; f < frames; ++f) sums[f + 1] = sums[f] + channel.data[f];
     prefix.push_back(std::move(sums));
-    noise.push_back(std::max(channel.jitter, 0.2 * channel.tolerance));
+    // The jitter, floored at the data's rounding: a tolerance-sized floor would call any motion
+    // within a large tolerance still.
+    double largest = 0;
+    for (double x : channel.data) largest = std::max(largest, std::abs(x));
+    noise.push_back(std::max(channel.jitter, 1e-9 * (1.0 + largest)));
   }
-  auto means_band = [&](std::size_t c) {
+  // A span is found with its window means within 6 standard errors and grows while they stay
+  // within 8: over a long hold, noise alone spreads them wider than over a short one.
+  auto means_band = [&](std::size_t c, bool growing) {
     return std::min(
         channels[c].tolerance,
-        (loose ? 8.0 : 6.0) * noise[c] / std::sqrt(static_cast<double>(window)) + 1e-12);
+        (loose || growing ? 8.0 : 6.0) * noise[c] / std::sqrt(static_cast<double>(window)) + 1e-12);
   };
   // The squared residual that a cubic removes over the constant, in noise variances: a
   // chi-square with 3 degrees of freedom when the span is noise about a constant.
@@ -172,21 +180,24 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
         }
         if (norm > 0) explained += dot * dot / norm;
       }
-      if (explained > 8.0 * noise[c] * noise[c] + 1e-24) return false;
-      // Nor may the whole residual about the mean exceed what noise gives by more than one of
+      if (explained > 11.3 * noise[c] * noise[c] + 1e-24) return false;
+      // Nor may the whole residual about the mean exceed what noise gives by more than two of
       // its standard deviations (a chi-square with n - 1 degrees of freedom).
       const double mean = (prefix[c][last + 1] - prefix[c][first]) / n;
       double residual = 0;
       for (double x : raw) residual += (x - mean) * (x - mean);
       const double dof = n - 1;
-      if (residual > (dof + std::sqrt(2.0 * dof)) * noise[c] * noise[c] + 1e-24) return false;
+      // The jitter is an estimate (within 10% or so): a quarter more variance is allowed.
+      if (residual > (1.25 * dof + 2.0 * std::sqrt(2.0 * dof)) * noise[c] * noise[c] + 1e-24) {
+        return false;
+      }
     }
     return true;
   };
   std::vector<std::array<int, 2>> spans;
   std::vector<std::array<double, 4>> range(channels.size());  // raw lo, hi; means lo, hi
-  auto within = [&](std::size_t c, const std::array<double, 4>& r) {
-    return r[1] - r[0] <= 1.8 * channels[c].tolerance && r[3] - r[2] <= means_band(c);
+  auto within = [&](std::size_t c, const std::array<double, 4>& r, bool growing) {
+    return r[1] - r[0] <= 1.8 * channels[c].tolerance && r[3] - r[2] <= means_band(c, growing);
   };
   int start = 0;
   while (start + min_frames <= frames) {
@@ -198,7 +209,7 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
       const auto [mlo, mhi] =
           std::minmax_element(means[c].begin() + start, means[c].begin() + end - window + 2);
       range[c] = {*lo, *hi, *mlo, *mhi};
-      still = within(c, range[c]);
+      still = within(c, range[c], false);
     }
     if (!still || !constant_explains(start, end)) {
       ++start;
@@ -215,28 +226,20 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
         const double m = means[c][last + 2 - window];
         auto& r = grown[c];
         r = {std::min(r[0], x), std::max(r[1], x), std::min(r[2], m), std::max(r[3], m)};
-        ok = within(c, r);
+        ok = within(c, r, true);
       }
       if (!ok) break;
       range = std::move(grown);
       ++last;
     }
-    if (!constant_explains(start, last)) {
-      int good = end;
-      int bad = last;
-      while (bad - good > 1) {
-        const int middle = (good + bad) / 2;
-        (constant_explains(start, middle) ? good : bad) = middle;
-      }
-      last = good;
-    }
     // Where motion starts or ends inside the span, its end windows sit off the span's mean
-    // by more than noise would put them (two standard errors): such ends are motion.
+    // by more than noise would put them (three standard errors): such ends are motion, cut
+    // first so that the tests of the whole span below see the still part.
     int first = start;
     auto end_is_off = [&](int at) {
       for (std::size_t c = 0; c < channels.size() && !loose; ++c) {
         const double mean = (prefix[c][last + 1] - prefix[c][first]) / (last - first + 1);
-        if (std::abs(means[c][at] - mean) > 2.0 * noise[c] / std::sqrt(double(window))) return true;
+        if (std::abs(means[c][at] - mean) > 3.0 * noise[c] / std::sqrt(double(window))) return true;
       }
       return false;
     };
@@ -249,9 +252,25 @@ std::vector<std::array<int, 2>> still_spans(std::span<const ChannelTarget> chann
         break;
       }
     }
-    if (end_is_off(last - window + 1) || end_is_off(first)) {
+    if (end_is_off(last - window + 1) || end_is_off(first) ||
+        !constant_explains(first, first + min_frames - 1)) {
       ++start;
       continue;
+    }
+    // Motion that starts within a few frames of the end, too little to move the end window,
+    // still fails the tests below: step back over it before cutting the span by bisection.
+    for (int back = 0; back < window && last - first + 1 > min_frames; ++back) {
+      if (constant_explains(first, last)) break;
+      --last;
+    }
+    if (!constant_explains(first, last)) {
+      int good = first + min_frames - 1;
+      int bad = last;
+      while (bad - good > 1) {
+        const int middle = (good + bad) / 2;
+        (constant_explains(first, middle) ? good : bad) = middle;
+      }
+      last = good;
     }
     spans.push_back({first, last});
     start = last + 1 + window;
