@@ -4,9 +4,13 @@
 // For fixed key times and time handles the best values and value tangents are a banded
 // linear least-squares problem, solved exactly. Key times are chosen by optimisation: a
 // greedy pass that makes each segment as long as the tolerance allows, then rounds of key
-// removal with refits, and insertion where a refit broke the bound. Still spans become
-// exact holds. The bound is verified on every frame at the end; keys are added until it
-// holds, so it always does.
+// removal with refits, and insertion where a refit broke the bound. Jumps and corners get
+// keys (a corner with separate in and out slopes); still spans become exact holds, with no
+// overshoot into or out of them. With the automatic tolerance the keys are also a
+// statistical estimate of the motion without its noise: an evenly spaced start at the
+// spacing of lowest Mallows' Cp, keys kept and added where they explain more than noise, and
+// holds only where a constant does as well as the curve. The bound is verified on every frame
+// at the end; keys are added until it holds, so it always does.
 #pragma once
 
 #include <optional>
