@@ -50,7 +50,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -59,6 +58,7 @@
 #include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/io/formats.h"
 #include "keyfit/metrics.h"
+#include "keyfit/noise.h"
 #include "keyfit/rotation.h"
 
 namespace keyfit {
@@ -67,47 +67,11 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kFlipStepDegrees = 30.0;
 constexpr double kMaxKeyShare = 0.10;  // the requirement's "at most 10% of the frames as keys"
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// Standard normal numbers: Box-Muller on 53-bit uniforms from the raw engine output.
-class Gaussian {
- public:
-  explicit Gaussian(std::uint64_t seed) : engine_(seed) {}
-
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    // u1 in (0, 1] so that log(u1) is finite.
-    const double u1 = static_cast<double>((engine_() >> 11) + 1) * 0x1.0p-53;
-    const double u2 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-    const double radius = std::sqrt(-2.0 * std::log(u1));
-    spare_ = radius * std::sin(2 * kPi * u2);
-    has_spare_ = true;
-    return radius * std::cos(2 * kPi * u2);
-  }
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
-
-Clip add_noise(const Clip& clip, double degrees, double units, std::uint64_t seed) {
-  Clip noisy = clip;
-  Gaussian normal(seed);
-  for (int c = 0; c < noisy.channel_count(); ++c) {
-    const double sigma = noisy.channel_kind(c) == ChannelKind::rotation ? degrees : units;
-    for (double& sample : noisy.channel(c)) sample += sigma * normal();
-  }
-  return noisy;
 }
 
 // Rotation channels with a frame-to-frame step above kFlipStepDegrees after unwrapping.
@@ -374,8 +338,8 @@ bool run_file(const fs::path& path, const Options& options) {
   Clip clean = *read;
   unwrap_rotations(clean);
   // Noise on the clip as read, as a capture's jitter would be; unwrapped again for filtering.
-  const Clip noisy_raw =
-      add_noise(*read, options.rotation_noise, options.translation_noise, options.seed);
+  Clip noisy_raw = *read;
+  add_jitter(noisy_raw, options.rotation_noise, options.translation_noise, options.seed);
   Clip noisy = noisy_raw;
   unwrap_rotations(noisy);
   const std::vector<bool> flips = flip_channels(clean);

@@ -8,11 +8,11 @@
 #include <cassert>
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "keyfit/kinematics.h"
+#include "keyfit/noise.h"
 
 namespace keyfit {
 namespace {
@@ -509,31 +509,6 @@ class Walker {
 
 // ---- Jitter --------------------------------------------------------------------------------
 
-// Standard normal numbers from a generator whose output the standard fixes bit for bit.
-class Gaussian {
- public:
-  explicit Gaussian(std::uint64_t seed) : engine_(seed) {}
-
-  double operator()() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    // 53-bit uniforms; u1 in (0, 1] so that log(u1) is finite.
-    const double u1 = static_cast<double>((engine_() >> 11) + 1) * 0x1.0p-53;
-    const double u2 = static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-    const double radius = std::sqrt(-2.0 * std::log(u1));
-    spare_ = radius * std::sin(2 * kPi * u2);
-    has_spare_ = true;
-    return radius * std::cos(2 * kPi * u2);
-  }
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
-
 bool finite_positive(double x) {
   return std::isfinite(x) && x > 0.0;
 }
@@ -599,13 +574,7 @@ Clip make_sample_clip(const SampleOptions& requested) {
     for (std::size_t c = 0; c < values.size(); ++c) clip.samples[c * frames + f] = values[c];
   }
 
-  // Jitter, channel by channel in clip order.
-  Gaussian normal(options.seed);
-  for (int c = 0; c < channels; ++c) {
-    const double sigma = clip.channel_kind(c) == ChannelKind::rotation ? options.jitter_degrees
-                                                                       : options.jitter_units;
-    for (double& sample : clip.channel(c)) sample += sigma * normal();
-  }
+  add_jitter(clip, options.jitter_degrees, options.jitter_units, options.seed);
   return clip;
 }
 

@@ -3,32 +3,17 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <random>
 #include <vector>
 
 #include "keyfit/fit/signal.h"
+#include "keyfit/noise.h"
 
 namespace keyfit {
 namespace {
 
-// Gaussian noise that is the same on every platform: std::mt19937_64 is specified exactly,
-// std::normal_distribution is not, so the deviates come from Box-Muller here.
-class PortableNoise {
- public:
-  explicit PortableNoise(std::uint64_t seed) : random_(seed) {}
-  double operator()(double sigma) {
-    const double u1 = (static_cast<double>(random_() >> 11) + 1) * 0x1p-53;  // (0, 1]
-    const double u2 = static_cast<double>(random_() >> 11) * 0x1p-53;        // [0, 1)
-    return sigma * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-  }
-
- private:
-  std::mt19937_64 random_;
-};
-
 void add_noise(std::vector<double>& values, double sigma, std::uint64_t seed) {
-  PortableNoise noise(seed);
-  for (double& v : values) v += noise(sigma);
+  GaussianNoise noise(seed);
+  for (double& v : values) v += sigma * noise();
 }
 
 // The default method's automatic tolerance (README): (sqrt(2 ln N) + 0.5) jitter deviations.
