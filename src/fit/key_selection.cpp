@@ -543,18 +543,92 @@ void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit) {
   }
 }
 
+// A fit over `frames` (handles at a third) with every key's value, slope and flag zero, for
+// `channels` channels.
+GroupFit zero_fit(std::vector<int> frames, std::size_t channels) {
+  GroupFit fit;
+  fit.layout.frames = std::move(frames);
+  fit.layout.set_uniform_handles();
+  const int keys = fit.layout.key_count();
+  fit.hold.assign(keys, 0);
+  fit.pinned.assign(keys, 0);
+  fit.still.assign(std::max(0, keys - 1), 0);
+  fit.values.resize(channels);
+  for (KeyValues& values : fit.values) {
+    values.value.assign(keys, 0.0);
+    values.slope_in.assign(keys, 0.0);
+    values.slope_out.assign(keys, 0.0);
+    values.corner.assign(keys, 0);
+  }
+  return fit;
+}
+
+// Key frames at about `spacing` frames between consecutive mandatory ones (holds stay one
+// segment).
+std::vector<int> evenly_spaced(const std::vector<int>& mandatory, double spacing,
+                               const auto& is_hold_segment) {
+  std::vector<int> frames = {0};
+  for (std::size_t m = 0; m + 1 < mandatory.size(); ++m) {
+    const int a = mandatory[m];
+    const int b = mandatory[m + 1];
+    const int pieces =
+        is_hold_segment(a, b) ? 1 : std::max(1, static_cast<int>(std::lround((b - a) / spacing)));
+    for (int i = 1; i <= pieces; ++i) {
+      frames.push_back(a + static_cast<int>(std::lround(double(b - a) * i / pieces)));
+    }
+  }
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return frames;
+}
+
+// With noise-driven keys the start is statistical: keys evenly spaced between the mandatory
+// ones, at the spacing with the lowest Mallows' Cp (the squared residual in noise variances
+// plus 2 per unknown, a value and a slope per key and channel), which estimates the error
+// against the motion without the noise. A tolerance-driven start would put keys at the
+// largest noise samples instead.
+std::vector<int> lowest_cp_frames(std::span<const ChannelTarget> channels,
+                                  const std::vector<int>& mandatory, const auto& is_hold_segment) {
+  double lowest = std::numeric_limits<double>::infinity();
+  std::vector<int> best;
+  for (double spacing : {4.0, 6.0, 8.0, 11.0, 16.0, 22.0, 32.0, 45.0, 64.0}) {
+    GroupFit trial = zero_fit(evenly_spaced(mandatory, spacing, is_hold_segment), channels.size());
+    const int n = trial.layout.key_count();
+    refit(channels, trial, 0, n - 1, false);
+    const double cp = scaled_residual(channels, trial) + 4.0 * n * noisy_channels(channels);
+    if (cp < lowest) {
+      lowest = cp;
+      best = std::move(trial.layout.frames);
+    }
+  }
+  return best;
+}
+
+// Greedy: each segment as long as a free-ended fit allows. For segments with free ends this
+// gives the fewest keys; the coupling of neighbours is restored by the refits after.
+std::vector<int> greedy_frames(std::span<const ChannelTarget> channels,
+                               const std::vector<int>& mandatory, double margin,
+                               const auto& is_hold_segment) {
+  std::vector<int> frames = {0};
+  for (std::size_t m = 0; m + 1 < mandatory.size(); ++m) {
+    const int limit = mandatory[m + 1];
+    int a = mandatory[m];
+    if (is_hold_segment(a, limit)) {
+      frames.push_back(limit);
+      continue;
+    }
+    while (a < limit) {
+      a = farthest_reach(channels, a, limit, margin);
+      frames.push_back(a);
+    }
+  }
+  return frames;
+}
+
 GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame_count,
                               const SelectionOptions& options,
                               const std::vector<std::array<int, 2>>& spans) {
-  const double margin = options.greedy_margin;
-  GroupFit fit;
-  fit.values.resize(channels.size());
-  KeyLayout& layout = fit.layout;
   if (frame_count == 1) {
-    layout.frames = {0};
-    layout.set_uniform_handles();
-    fit.hold = {0};
-    fit.pinned = {0};
+    GroupFit fit = zero_fit({0}, channels.size());
     refit(channels, fit, 0, 0, false);
     return fit;
   }
@@ -594,78 +668,13 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
                        [&](const auto& span) { return span[0] == a && span[1] == b; });
   };
 
-  // With noise-driven keys the start is statistical: keys evenly spaced between the mandatory
-  // ones, at the spacing with the lowest Mallows' Cp (the squared residual in noise variances
-  // plus 2 per unknown, a value and a slope per key and channel), which estimates the error
-  // against the motion without the noise. The passes below then move keys where the motion
-  // asks. A tolerance-driven start would put keys at the largest noise samples instead.
   const bool statistical = options.key_penalty > 0 && noisy_channels(channels) > 0;
   const double removal_penalty = statistical ? options.key_penalty * noisy_channels(channels) : 0.0;
-  auto evenly_spaced = [&](double spacing) {
-    std::vector<int> frames = {0};
-    for (std::size_t m = 0; m + 1 < mandatory.size(); ++m) {
-      const int a = mandatory[m];
-      const int b = mandatory[m + 1];
-      const int pieces =
-          is_hold_segment(a, b) ? 1 : std::max(1, static_cast<int>(std::lround((b - a) / spacing)));
-      for (int i = 1; i <= pieces; ++i) {
-        frames.push_back(a + static_cast<int>(std::lround(double(b - a) * i / pieces)));
-      }
-    }
-    frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
-    return frames;
-  };
-  if (statistical) {
-    double lowest = std::numeric_limits<double>::infinity();
-    for (double spacing : {4.0, 6.0, 8.0, 11.0, 16.0, 22.0, 32.0, 45.0, 64.0}) {
-      GroupFit trial;
-      trial.values.resize(channels.size());
-      trial.layout.frames = evenly_spaced(spacing);
-      trial.layout.set_uniform_handles();
-      const int n = trial.layout.key_count();
-      trial.hold.assign(n, 0);
-      trial.pinned.assign(n, 0);
-      trial.still.assign(n - 1, 0);
-      for (KeyValues& values : trial.values) {
-        values.value.assign(n, 0.0);
-        values.slope_in.assign(n, 0.0);
-        values.slope_out.assign(n, 0.0);
-        values.corner.assign(n, 0);
-      }
-      refit(channels, trial, 0, n - 1, false);
-      const double cp = scaled_residual(channels, trial) + 4.0 * n * noisy_channels(channels);
-      if (cp < lowest) {
-        lowest = cp;
-        layout.frames = std::move(trial.layout.frames);
-      }
-    }
-  }
-  // Greedy: each segment as long as a free-ended fit allows. For segments with free ends this
-  // gives the fewest keys; the coupling of neighbours is restored by the refits below.
-  if (!statistical) layout.frames = {0};
-  for (std::size_t m = 0; !statistical && m + 1 < mandatory.size(); ++m) {
-    const int limit = mandatory[m + 1];
-    int a = mandatory[m];
-    if (is_hold_segment(a, limit)) {
-      layout.frames.push_back(limit);
-      continue;
-    }
-    while (a < limit) {
-      a = farthest_reach(channels, a, limit, margin);
-      layout.frames.push_back(a);
-    }
-  }
-  layout.set_uniform_handles();
-  const int keys = layout.key_count();
-  fit.hold.assign(keys, 0);
-  fit.pinned.assign(keys, 0);
-  fit.still.assign(keys - 1, 0);
-  for (KeyValues& values : fit.values) {
-    values.value.assign(keys, 0.0);
-    values.slope_in.assign(keys, 0.0);
-    values.slope_out.assign(keys, 0.0);
-    values.corner.assign(keys, 0);
-  }
+  GroupFit fit = zero_fit(
+      statistical ? lowest_cp_frames(channels, mandatory, is_hold_segment)
+                  : greedy_frames(channels, mandatory, options.greedy_margin, is_hold_segment),
+      channels.size());
+  KeyLayout& layout = fit.layout;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     for (int frame : corners[c]) {
       const auto at = std::lower_bound(layout.frames.begin(), layout.frames.end(), frame);
