@@ -433,10 +433,8 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  options.fit.keys = keys == "pose"    ? KeySharing::pose
-                     : keys == "joint" ? KeySharing::joint
-                                       : KeySharing::channel;
-  options.fit.curve = curve == "hermite" ? CurveModel::hermite : CurveModel::weighted;
+  options.fit.keys = key_sharing_named(keys).value_or(KeySharing::channel);
+  options.fit.curve = curve_model_named(curve).value_or(CurveModel::weighted);
 
   fs::path folder = options.mocap;
   if (fs::is_directory(folder / "bvh")) folder /= "bvh";

@@ -362,6 +362,16 @@ TEST(ToleranceFit, SameBytesWhateverTheThreadCount) {
   }
 }
 
+TEST(ToleranceFit, OptionNamesMapToTheirSettings) {
+  EXPECT_EQ(key_sharing_named("channel"), KeySharing::channel);
+  EXPECT_EQ(key_sharing_named("joint"), KeySharing::joint);
+  EXPECT_EQ(key_sharing_named("pose"), KeySharing::pose);
+  EXPECT_EQ(key_sharing_named("Pose"), std::nullopt);
+  EXPECT_EQ(curve_model_named("weighted"), CurveModel::weighted);
+  EXPECT_EQ(curve_model_named("hermite"), CurveModel::hermite);
+  EXPECT_EQ(curve_model_named(""), std::nullopt);
+}
+
 TEST(ToleranceFit, RejectsImpossibleSettings) {
   const Clip clip = one_channel_clip(std::vector<double>(10, 1.0));
   ToleranceOptions options;

@@ -119,6 +119,19 @@ std::vector<double> joint_errors(const Clip& a, const Clip& b) {
 
 }  // namespace
 
+std::optional<KeySharing> key_sharing_named(std::string_view name) {
+  if (name == "channel") return KeySharing::channel;
+  if (name == "joint") return KeySharing::joint;
+  if (name == "pose") return KeySharing::pose;
+  return std::nullopt;
+}
+
+std::optional<CurveModel> curve_model_named(std::string_view name) {
+  if (name == "weighted") return CurveModel::weighted;
+  if (name == "hermite") return CurveModel::hermite;
+  return std::nullopt;
+}
+
 Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOptions& options) {
   if (Status valid = validate(options); !valid) return valid.error();
   ToleranceFit result;

@@ -97,10 +97,9 @@ Reduction run_paper(const Clip& clip, const ReduceOptions& options) {
 
 Result<Reduction> run_default(const Clip& clip, const ReduceOptions& options) {
   ToleranceOptions settings = options.tolerance;
-  settings.keys = options.keys == "joint"  ? KeySharing::joint
-                  : options.keys == "pose" ? KeySharing::pose
-                                           : KeySharing::channel;
-  settings.curve = options.curve == "hermite" ? CurveModel::hermite : CurveModel::weighted;
+  // The option checks admit only these names.
+  settings.keys = key_sharing_named(options.keys).value_or(KeySharing::channel);
+  settings.curve = curve_model_named(options.curve).value_or(CurveModel::weighted);
   settings.threads = options.paper.threads;
   Result<ToleranceFit> fit = reduce_to_tolerance(clip, settings);
   if (!fit) return fit.error();

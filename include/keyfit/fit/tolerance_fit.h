@@ -14,6 +14,7 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "keyfit/clip.h"
@@ -32,6 +33,11 @@ enum class CurveModel {
   weighted,  // free time handles (Maya weighted tangents, Blender handles, the paper)
   hermite,   // time handles at a third of the key interval (glTF, Unity, Unreal)
 };
+
+// From the names the program's options use ("channel", "joint", "pose"; "weighted",
+// "hermite"); unset for any other name.
+std::optional<KeySharing> key_sharing_named(std::string_view name);
+std::optional<CurveModel> curve_model_named(std::string_view name);
 
 struct ToleranceOptions {
   // Largest allowed difference at every frame, in degrees. Unset: automatic (see below).
