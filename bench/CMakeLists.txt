@@ -33,9 +33,12 @@ target_compile_definitions(keyfit_filtering PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_M
 if(KEYFIT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_executable(keyfit_baseline_tests ${PROJECT_SOURCE_DIR}/tests/baselines_test.cpp)
+  add_executable(keyfit_baseline_tests ${PROJECT_SOURCE_DIR}/tests/baselines_test.cpp
+                                       ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
   target_link_libraries(keyfit_baseline_tests PRIVATE keyfit_baselines GTest::gtest_main
                                                       keyfit_warnings)
-  target_compile_definitions(keyfit_baseline_tests PRIVATE KEYFIT_BASELINE_TESTS)
+  # test_support.cpp needs the mocap folder and the program's path, as in tests/.
+  target_compile_definitions(keyfit_baseline_tests PRIVATE KEYFIT_BASELINE_TESTS
+                             KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}" KEYFIT_PROGRAM="$<TARGET_FILE:keyfit>")
   gtest_discover_tests(keyfit_baseline_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()

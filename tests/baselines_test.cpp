@@ -20,6 +20,7 @@
 #include "keyfit/curve.h"
 #include "keyfit/kinematics.h"
 #include "keyfit/metrics.h"
+#include "test_support.h"
 
 namespace keyfit::baselines {
 namespace {
@@ -129,18 +130,11 @@ TEST(Baselines, UniformSpacingMeetsItsTolerance) {
 }
 
 TEST(Baselines, ReduceBaselineUsesTheToleranceOfEachKind) {
-  Clip clip;
-  Joint root;
-  root.name = "Hips";
-  root.channels = {ChannelType::x_position, ChannelType::z_rotation, ChannelType::x_rotation,
-                   ChannelType::y_rotation, ChannelType::y_position, ChannelType::z_position};
-  clip.skeleton.joints.push_back(root);
-  finalize_skeleton(clip.skeleton);
-  clip.frame_count = 200;
-  for (int c = 0; c < 6; ++c) {
-    const std::vector<double> v = noisy_wave(200, static_cast<unsigned>(c + 1));
-    clip.samples.insert(clip.samples.end(), v.begin(), v.end());
-  }
+  std::vector<std::vector<double>> values;
+  for (unsigned c = 0; c < 6; ++c) values.push_back(noisy_wave(200, c + 1));
+  using enum ChannelType;
+  const Clip clip = testing::one_joint_clip(
+      {x_position, z_rotation, x_rotation, y_rotation, y_position, z_position}, values);
   for (Method method : {Method::rdp, Method::greedy, Method::uniform}) {
     const KeyedClip keyed = reduce_baseline(clip, method, 0.5, 2.0, 2);
     ASSERT_TRUE(validate_keyed_clip(keyed).ok());
@@ -261,17 +255,10 @@ TEST(Baselines, MaxJointErrorMeasuresWorldDistance) {
 }
 
 TEST(Baselines, PoseKeysShareFramesAndInterpolateTheData) {
-  Clip clip;
-  Joint root;
-  root.name = "Root";
-  root.channels = {ChannelType::x_position, ChannelType::y_position, ChannelType::z_position};
-  clip.skeleton.joints = {root};
-  finalize_skeleton(clip.skeleton);
-  clip.frame_count = 50;
-  for (int c = 0; c < 3; ++c) {
-    const std::vector<double> v = noisy_wave(50, static_cast<unsigned>(c + 5));
-    clip.samples.insert(clip.samples.end(), v.begin(), v.end());
-  }
+  std::vector<std::vector<double>> values;
+  for (unsigned c = 0; c < 3; ++c) values.push_back(noisy_wave(50, c + 5));
+  using enum ChannelType;
+  const Clip clip = testing::one_joint_clip({x_position, y_position, z_position}, values);
   const std::vector<int> frames{0, 10, 25, 49};
   const KeyedClip keyed = pose_keys_catmull_rom(clip, frames);
   ASSERT_TRUE(validate_keyed_clip(keyed).ok());

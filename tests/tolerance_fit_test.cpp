@@ -38,18 +38,11 @@ double independent_value(const std::vector<Key>& keys, double frame) {
   return bezier(y, 0.5 * (lo + hi));
 }
 
+// One joint whose three rotation channels all carry `values`.
 Clip one_channel_clip(const std::vector<double>& values, double fps = 120) {
-  Clip clip;
-  clip.skeleton.joints.push_back(
-      {"root",
-       -1,
-       {0, 0, 0},
-       {ChannelType::z_rotation, ChannelType::x_rotation, ChannelType::y_rotation}});
-  finalize_skeleton(clip.skeleton);
-  clip.frame_time = 1 / fps;
-  clip.frame_count = static_cast<int>(values.size());
-  for (int c = 0; c < 3; ++c) clip.samples.insert(clip.samples.end(), values.begin(), values.end());
-  return clip;
+  return testing::one_joint_clip(
+      {ChannelType::z_rotation, ChannelType::x_rotation, ChannelType::y_rotation},
+      {values, values, values}, 1 / fps);
 }
 
 // Every channel of `fit` within its tolerance at every frame of `input`, checked on the key
