@@ -205,10 +205,9 @@ constexpr std::array<std::array<double, 2>, 8> kHandleShapes = {{{0.75, 0.75},
                                                                  {0.4, 1.8},
                                                                  {1.8, 0.4}}};
 
-}  // namespace
-
+// The largest error over tolerance of the group at frames frames[first_key]..frames[last_key].
 double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit, int first_key,
-                   int last_key, int* worst_frame) {
+                   int last_key, int* worst_frame = nullptr) {
   const int base = fit.layout.frames[first_key];
   std::vector<double> curve(fit.layout.frames[last_key] - base + 1);
   double worst = 0;
@@ -226,8 +225,6 @@ double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit,
   }
   return worst;
 }
-
-namespace {
 
 // Inserts a key at the worst frame of each segment that breaks the bound and refits, until
 // none does. It ends: with a key at every frame the curve meets every sample.
@@ -720,12 +717,6 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
 }
 
 }  // namespace
-
-std::vector<std::array<int, 2>> find_still_spans(std::span<const ChannelTarget> channels,
-                                                 int frame_count, const SelectionOptions& options) {
-  return still_spans(channels, frame_count, options.min_hold_frames, options.bias_window,
-                     /*loose=*/true);
-}
 
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
                    const SelectionOptions& options,

@@ -50,19 +50,10 @@ struct GroupFit {
   std::vector<unsigned char> pinned;  // per key: slopes limited next to a hold, kept in refits
 };
 
-// Spans where every channel of `channels` looks still by the range tests alone (raw samples
-// and window means; key_selection.cpp): the regions a channel's own holds must lie in.
-std::vector<std::array<int, 2>> find_still_spans(std::span<const ChannelTarget> channels,
-                                                 int frame_count, const SelectionOptions& options);
-
 // `still_regions`, when given, limits holds to those frames: the spans where a wider set of
-// channels (the joint's, for a channel) is still.
+// channels (the joint's, for a channel) is still (still_spans with `loose`).
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
                    const SelectionOptions& options,
                    const std::vector<std::array<int, 2>>* still_regions = nullptr);
-
-// The largest error over tolerance of the group at frames frames[first_key]..frames[last_key].
-double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit, int first_key,
-                   int last_key, int* worst_frame = nullptr);
 
 }  // namespace keyfit::fit

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "fit/key_selection.h"
+#include "fit/still_spans.h"
 #include "keyfit/fit/filters.h"
 #include "keyfit/fit/signal.h"
 #include "keyfit/kinematics.h"
@@ -245,7 +246,9 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
       if (!target.skeleton.joints[j].channels.empty()) joint_index.push_back(static_cast<int>(j));
     }
     parallel_for(static_cast<int>(joints.size()), options.threads, [&](int g) {
-      joint_still[joint_index[g]] = fit::find_still_spans(targets_of(joints[g]), frames, selection);
+      joint_still[joint_index[g]] =
+          fit::still_spans(targets_of(joints[g]), frames, selection.min_hold_frames,
+                           selection.bias_window, /*loose=*/true);
     });
     for (std::size_t g = 0; g < joints.size(); ++g) {
       for (int c : joints[g]) joint_of[c] = joint_index[g];
