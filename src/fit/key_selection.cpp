@@ -7,6 +7,7 @@
 
 #include "fit/still_spans.h"
 #include "keyfit/fit/signal.h"
+#include "keyfit/fit/smoothing.h"
 
 namespace keyfit::fit {
 namespace {
@@ -247,60 +248,6 @@ void insert_until_within(std::span<const ChannelTarget> channels, GroupFit& fit)
   }
 }
 
-// Inserts keys where the residual is not noise: where its mean over a short window is further
-// from zero than `bias_sigmas` standard errors of that mean. The fewest keys within a loose
-// tolerance may cut corners of the motion; this puts back what the jitter cannot explain.
-void insert_until_unbiased(std::span<const ChannelTarget> channels, GroupFit& fit,
-                           const SelectionOptions& options) {
-  const KeyLayout& layout = fit.layout;
-  const int window = std::max(3, options.bias_window);
-  std::vector<double> curve;
-  for (int round = 0; round < 50; ++round) {
-    const int frames = layout.frames.back() + 1;
-    std::vector<double> worst(frames, 0.0);  // bias in standard errors, per frame
-    curve.resize(frames);
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-      evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, curve);
-      const double jitter = channels[c].jitter;
-      if (!(jitter > 0)) continue;
-      const double standard_error = jitter / std::sqrt(static_cast<double>(window));
-      double sum = 0;
-      for (int f = 0; f < frames; ++f) {
-        sum += channels[c].data[f] - curve[f];
-        if (f >= window) sum -= channels[c].data[f - window] - curve[f - window];
-        if (f + 1 >= window) {
-          const int centre = f - window / 2;
-          worst[centre] = std::max(worst[centre], std::abs(sum / window) / standard_error);
-        }
-      }
-    }
-    std::vector<int> inserts;
-    for (int k = 0; k + 1 < layout.key_count(); ++k) {
-      const int a = layout.frames[k];
-      const int b = layout.frames[k + 1];
-      const int gap = std::max(2, window / 2);  // as in insert_while_informative
-      if (b - a < 2 * gap || fit.still[k]) continue;
-      const auto at = std::max_element(worst.begin() + a + gap, worst.begin() + b - gap + 1);
-      if (*at > options.bias_sigmas) inserts.push_back(static_cast<int>(at - worst.begin()));
-    }
-    if (inserts.empty()) break;
-    insert_at(fit, inserts);
-    refit(channels, fit, 0, layout.key_count() - 1, false);
-    insert_until_within(channels, fit);
-  }
-}
-
-// A copy of keys [first, last] of `fit` and the segments between them.
-GroupFit window_of(const GroupFit& fit, int first, int last) {
-  GroupFit window;
-  window.values.resize(fit.values.size());
-  for (int k = first; k <= last; ++k) {
-    append_key(window, fit, k);
-    if (k < last) append_segment(window, segment_of(fit, k));
-  }
-  return window;
-}
-
 // The weight of a channel's squared residual in the noise-driven tests: one over its noise
 // variance. A channel whose jitter is below the floor of its automatic tolerance is clean at
 // the file's precision: nothing there is noise to tell motion from, so it weighs nothing.
@@ -434,65 +381,6 @@ bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
   append_key(kept, fit, keys - 1);
   fit = std::move(kept);
   return removed;
-}
-
-// Inserts keys where the data carry more motion than noise, as model selection by Mallows'
-// Cp does: a key is added to a segment when the best of its candidate frames lowers the
-// scaled residual of a local refit by more than `key_penalty` per channel. For noise alone a
-// key lowers it by about 2 (its value and slope), more where the position is picked as the
-// best of many, so a penalty of several units keeps the curve off the noise; the fewest keys
-// within a loose tolerance may cut corners of the motion, and this puts them back.
-void insert_while_informative(std::span<const ChannelTarget> channels, GroupFit& fit,
-                              const SelectionOptions& options) {
-  const KeyLayout& layout = fit.layout;
-  const double penalty = options.key_penalty * noisy_channels(channels);
-  if (penalty <= 0) return;
-  const int window = std::max(3, options.bias_window);
-  std::vector<double> curve;
-  for (int round = 0; round < 50; ++round) {
-    const int frames = layout.frames.back() + 1;
-    // Candidate frames: where the residual's mean over a short window is furthest from zero.
-    std::vector<double> bias(frames, 0.0);
-    curve.resize(frames);
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-      evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, curve);
-      const double weight = std::sqrt(noise_weight(channels[c]));
-      double sum = 0;
-      for (int f = 0; f < frames; ++f) {
-        sum += channels[c].data[f] - curve[f];
-        if (f >= window) sum -= channels[c].data[f - window] - curve[f - window];
-        if (f + 1 >= window) {
-          const int centre = f - window / 2;
-          bias[centre] = std::max(bias[centre], std::abs(sum) * weight);
-        }
-      }
-    }
-    std::vector<int> inserts;
-    for (int k = 0; k + 1 < layout.key_count(); ++k) {
-      const int a = layout.frames[k];
-      const int b = layout.frames[k + 1];
-      // No key nearer than half a window to another: there, a key fits a few noise samples
-      // rather than a motion the window can see.
-      const int gap = std::max(2, window / 2);
-      if (b - a < 2 * gap || fit.still[k]) continue;
-      const int candidate = static_cast<int>(
-          std::max_element(bias.begin() + a + gap, bias.begin() + b - gap + 1) - bias.begin());
-      const int first = std::max(0, k - 1);
-      const int last = std::min(layout.key_count() - 1, k + 2);
-      GroupFit before = window_of(fit, first, last);
-      refit(channels, before, 0, last - first, true);
-      GroupFit after = before;
-      insert_at(after, {candidate});
-      refit(channels, after, 0, last - first + 1, true);
-      if (scaled_residual(channels, before) - scaled_residual(channels, after) > penalty) {
-        inserts.push_back(candidate);
-      }
-    }
-    if (inserts.empty()) break;
-    insert_at(fit, inserts);
-    refit(channels, fit, 0, layout.key_count() - 1, false);
-    insert_until_within(channels, fit);
-  }
 }
 
 // Entering and leaving a hold, the curve stays on the side of the hold's value that the data
@@ -710,18 +598,95 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
   GroupFit global = fit;
   refit(channels, global, 0, layout.key_count() - 1, false);
   if (worst_ratio(channels, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
-  if (options.bias_sigmas > 0) insert_until_unbiased(channels, fit, options);
-  if (options.key_penalty > 0) insert_while_informative(channels, fit, options);
   limit_overshoot(channels, fit);
+  fit.mandatory = std::move(mandatory);
   return fit;
 }
+
+// The keys' shape, refined against an estimate of the motion without its noise. The keys
+// chosen against the noisy data are a regression spline: each key's value and slope follow
+// the noise near it, and a key is only kept where it explains several noise variances, so
+// the curve is both noisy and too stiff. A smoother of the data (smooth_by_cp) shrinks
+// instead of selecting, which on noisy capture comes closer to the clean motion than either
+// keys or filters. The keys are therefore refitted to that estimate, with keys added where
+// they stray from it by more than `estimate_band` of its standard errors and removed where
+// they are not needed to stay within that. Holds, jumps and corners stay as chosen: the
+// estimate is smoothed apart across jumps, may break its slope at corners, and equals the
+// hold on every still span. Where the estimate strays from the data by more than the
+// tolerance minus the band, it is clamped to the data's tolerance, so that staying within the
+// band keeps the data's bound too.
+void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
+                        const SelectionOptions& options) {
+  const KeyLayout& layout = fit.layout;
+  const int frames = layout.frames.back() + 1;
+  std::vector<std::vector<double>> estimates(channels.size());
+  std::vector<ChannelTarget> targets(channels.begin(), channels.end());
+  std::vector<double> hold_curve(frames);
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    const ChannelTarget& channel = channels[c];
+    if (!channel.noisy || !(channel.jitter > 0)) continue;
+    SmoothingBreaks breaks;
+    breaks.jumps = find_jumps(channel.data, 4.0, channel.jitter, 2 * channel.tolerance);
+    for (int k = 0; k < layout.key_count(); ++k) {
+      if (fit.values[c].is_corner(k)) breaks.corners.push_back(layout.frames[k]);
+    }
+    Smoothed smoothed = smooth_by_cp(channel.data, channel.jitter, breaks);
+    const double band =
+        std::min(std::max(options.estimate_band * channel.jitter * std::sqrt(smoothed.dof / frames),
+                          channel.band_floor),
+                 0.5 * channel.tolerance);
+    // 1e-9 below the tolerance: the band and the clamp then add up to it despite rounding.
+    const double reach = (channel.tolerance - band) * (1 - 1e-9);
+    std::vector<double>& estimate = estimates[c];
+    estimate = std::move(smoothed.values);
+    evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, hold_curve);
+    for (int k = 0; k + 1 < layout.key_count(); ++k) {
+      if (!fit.still[k]) continue;
+      for (int f = layout.frames[k]; f <= layout.frames[k + 1]; ++f) estimate[f] = hold_curve[f];
+    }
+    for (int f = 0; f < frames; ++f) {
+      estimate[f] = std::clamp(estimate[f], channel.data[f] - reach, channel.data[f] + reach);
+    }
+    targets[c].data = estimate;
+    targets[c].tolerance = band;
+  }
+  std::vector<int> mandatory = std::move(fit.mandatory);
+  refit(targets, fit, 0, layout.key_count() - 1, false);
+  insert_until_within(targets, fit);
+  for (int pass = 0; pass < 4; ++pass) {
+    if (!removal_pass(targets, fit, mandatory, options, 0.0)) break;
+  }
+  GroupFit global = fit;
+  refit(targets, global, 0, layout.key_count() - 1, false);
+  if (worst_ratio(targets, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
+  limit_overshoot(targets, fit);
+  fit.mandatory = std::move(mandatory);
+}
+
+// Keys chosen against the data (fit_group without the estimate refinement).
+GroupFit select_keys(std::span<const ChannelTarget> channels, int frame_count,
+                     const SelectionOptions& options,
+                     const std::vector<std::array<int, 2>>* still_regions);
 
 }  // namespace
 
 GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
                    const SelectionOptions& options,
                    const std::vector<std::array<int, 2>>* still_regions) {
-  auto spans = still_spans(channels, frame_count, options.min_hold_frames, options.bias_window);
+  GroupFit fit = select_keys(channels, frame_count, options, still_regions);
+  if (options.estimate_band > 0 && options.key_penalty > 0 && noisy_channels(channels) > 0 &&
+      frame_count > 1) {
+    refine_to_estimate(channels, fit, options);
+  }
+  return fit;
+}
+
+namespace {
+
+GroupFit select_keys(std::span<const ChannelTarget> channels, int frame_count,
+                     const SelectionOptions& options,
+                     const std::vector<std::array<int, 2>>* still_regions) {
+  auto spans = still_spans(channels, frame_count, options.min_hold_frames, options.mean_window);
   if (still_regions) {
     // Only the parts of the group's still spans where the wider set of channels is still too.
     std::vector<std::array<int, 2>> within;
@@ -774,5 +739,7 @@ GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
   if (kept.empty()) return free;
   return fit_group_with_holds(channels, frame_count, options, kept);
 }
+
+}  // namespace
 
 }  // namespace keyfit::fit

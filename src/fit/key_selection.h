@@ -19,6 +19,9 @@ struct ChannelTarget {
   // The tolerance is a multiple of the jitter (automatic, above its floor): the residual can be
   // told from noise, which the noise-driven tests (SelectionOptions::key_penalty) need.
   bool noisy = false;
+  // The narrowest band of the estimate refinement (SelectionOptions::estimate_band), in the
+  // channel's unit: detail of the estimate finer than this is not worth a key.
+  double band_floor = 0.0;
 };
 
 struct SelectionOptions {
@@ -32,14 +35,19 @@ struct SelectionOptions {
   int min_hold_frames = 8;
   // Half window of the corner detector (find_corners), in frames; 0 = no corner keys.
   int corner_window = 8;
-  // When positive, keys are added where the mean residual over `bias_window` frames is more
-  // than this many of its standard errors (from the jitter) away from zero: the residual must
-  // look like noise, not like motion the curve missed. 0 = off. Default 0.
-  double bias_sigmas = 0.0;
-  int bias_window = 9;
-  // When positive, keys are added while one lowers the group's squared residual, in units of
-  // each channel's noise variance, by more than this per channel (Mallows' Cp). 0 = off.
+  // Still-span tests compare residual means over windows of this many frames.
+  int mean_window = 9;
+  // When positive, the selection is statistical (with noisy channels): the keys start evenly
+  // spaced at the spacing of lowest Mallows' Cp, a key stays only where it explains more than
+  // this many noise variances per noisy channel, and a hold only where the curve fitted
+  // without holds does not beat it by more than that per key it spends inside. 0 = off.
   double key_penalty = 0.0;
+  // When positive (with key_penalty), the keys are then refitted to an estimate of the motion
+  // without its noise instead of the noisy data: each noisy channel smoothed by smooth_by_cp
+  // (smoothing.h) and followed to within this many of the estimate's standard errors
+  // (noise x sqrt(dof / frames)), never closer than the channel's band_floor, always within
+  // the tolerance of the data. 0 = off. Default 0.
+  double estimate_band = 0.0;
 };
 
 struct GroupFit {
@@ -48,6 +56,7 @@ struct GroupFit {
   std::vector<unsigned char> hold;    // per key: ends a still span of every channel
   std::vector<unsigned char> still;   // per segment: a still span (a hold) of every channel
   std::vector<unsigned char> pinned;  // per key: slopes limited next to a hold, kept in refits
+  std::vector<int> mandatory;         // frames that must stay keys: ends, jumps, holds, corners
 };
 
 // `still_regions`, when given, limits holds to those frames: the spans where a wider set of

@@ -210,23 +210,30 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   // corner rounded over a few frames, narrow enough that fast smooth motion is not one.
   selection.corner_window =
       std::max(4, static_cast<int>(std::lround(1.0 / 15 / target.frame_time)));
-  // Residual means (hold and bias tests) are taken over windows of 75 ms.
-  selection.bias_window = std::max(5, static_cast<int>(std::lround(0.075 / target.frame_time)));
-  // With an automatic tolerance the aim is the clean motion: the residual must also look
-  // like noise, and a key goes wherever it explains more than noise would (6 noise variances
-  // per channel; measured on cmu_131 with known noise, 4 to 10 end within 2% in error, lower
-  // values follow the noise).
+  // Residual means (hold tests) are taken over windows of 75 ms.
+  selection.mean_window = std::max(5, static_cast<int>(std::lround(0.075 / target.frame_time)));
+  // With an automatic tolerance the aim is the clean motion. Keys and holds are chosen as
+  // model selection against the noise (a key stays where it explains more than 6 noise
+  // variances per channel), then the curve follows a smoothed estimate of the motion to within
+  // half of that estimate's standard error, and never closer than twice the tolerance floors:
+  // finer detail of a clean capture is not worth keys. Measured on cmu_131 with 0.5 deg / 0.3
+  // units of known noise (bench/filtering.cpp): bands of 0.35, 0.5 and 0.7 standard errors give
+  // 0.074-0.076 units and 0.192-0.193 deg RMS against the clean clip, with 7.9%, 7.2% and 6.4%
+  // keys; twice the floors keeps 15% of cmu_01_01's samples as keys, the floors 18%.
   const bool automatic_rotation = !options.rotation_tolerance && !options.joint_tolerance;
   const bool automatic_translation = !options.translation_tolerance && !options.joint_tolerance;
   if (automatic_rotation && automatic_translation) {
-    selection.bias_sigmas = 3.0;
     selection.key_penalty = 6.0;
+    selection.estimate_band = 0.5;
   }
   auto targets_of = [&](const std::vector<int>& channels_of_group) {
     std::vector<fit::ChannelTarget> targets;
     for (int c : channels_of_group) {
+      const double floor = target.channel_kind(c) == ChannelKind::rotation
+                               ? options.auto_rotation_floor
+                               : options.auto_translation_floor;
       targets.push_back({target.channel(c), tolerance[c], result.channels[c].jitter, slope_prior[c],
-                         noisy[c] != 0});
+                         noisy[c] != 0, 2 * floor});
     }
     return targets;
   };
@@ -248,7 +255,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
     parallel_for(static_cast<int>(joints.size()), options.threads, [&](int g) {
       joint_still[joint_index[g]] =
           fit::still_spans(targets_of(joints[g]), frames, selection.min_hold_frames,
-                           selection.bias_window, /*loose=*/true);
+                           selection.mean_window, /*loose=*/true);
     });
     for (std::size_t g = 0; g < joints.size(); ++g) {
       for (int c : joints[g]) joint_of[c] = joint_index[g];
