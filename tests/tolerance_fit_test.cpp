@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
+#include "keyfit/fit/filters.h"
 #include "keyfit/io/bvh.h"
 #include "keyfit/io/keys_json.h"
 #include "keyfit/kinematics.h"
+#include "keyfit/noise.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 
@@ -178,6 +181,58 @@ TEST(ToleranceFit, JitterIsAveragedNotFollowed) {
     sum += d * d;
   }
   EXPECT_LT(std::sqrt(sum / 1200), 0.2);  // closer to the clean signal than the noise is
+}
+
+// The filtering benchmark's target (bench/filtering.cpp) on one real capture: with known
+// noise added, the automatic tolerance's curves come closer to the clean clip than the best
+// zero-phase Butterworth filter (4-12 Hz), with at most 10% of the samples as keys. Rotation
+// channels whose clean data step by more than 30 degrees (Euler flips, which a filter smears)
+// are left out, as in the benchmark's no-flip columns.
+TEST(ToleranceFit, AutomaticToleranceFiltersBetterThanTheBestButterworth) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  Result<Clip> read = bvh::read_file(testing::mocap_dir("bvh") / "cmu_131_01.bvh");
+  ASSERT_TRUE(read.ok()) << read.error().message;
+  Clip clean = *read;
+  unwrap_rotations(clean);
+  Clip noisy = *read;
+  add_jitter(noisy, 0.5, 0.3, 20261214);
+  Result<ToleranceFit> fit = reduce_to_tolerance(noisy, {});
+  ASSERT_TRUE(fit.ok());
+  EXPECT_LE(fit->keyed.key_count(), 0.10 * clean.channel_count() * clean.frame_count);
+
+  // Squared error per kind (0 rotation, 1 translation) of `estimate` against the clean clip.
+  auto rms = [&](auto&& channel_of) {
+    std::array<double, 2> sum{};
+    std::array<int, 2> count{};
+    for (int c = 0; c < clean.channel_count(); ++c) {
+      const auto truth = clean.channel(c);
+      const int kind = clean.channel_kind(c) == ChannelKind::translation;
+      bool flips = false;
+      for (std::size_t f = 1; f < truth.size(); ++f)
+        flips |= std::abs(truth[f] - truth[f - 1]) > 30;
+      if (flips) continue;
+      const std::vector<double> estimate = channel_of(c);
+      for (std::size_t f = 0; f < truth.size(); ++f) {
+        sum[kind] += (estimate[f] - truth[f]) * (estimate[f] - truth[f]);
+        ++count[kind];
+      }
+    }
+    return std::array<double, 2>{std::sqrt(sum[0] / count[0]), std::sqrt(sum[1] / count[1])};
+  };
+  const Clip curves = sample_keyed_clip(fit->keyed);
+  const auto keyfit = rms([&](int c) {
+    const auto v = curves.channel(c);
+    return std::vector<double>(v.begin(), v.end());
+  });
+  Clip unwrapped = noisy;
+  unwrap_rotations(unwrapped);
+  for (double hz : {4.0, 6.0, 8.0, 10.0, 12.0}) {
+    const auto filter = rms([&](int c) {
+      return *butterworth_lowpass(unwrapped.channel(c), hz, 1 / clean.frame_time, 4);
+    });
+    EXPECT_LT(keyfit[0], filter[0]) << hz << " Hz, rotations";
+    EXPECT_LT(keyfit[1], filter[1]) << hz << " Hz, translations";
+  }
 }
 
 TEST(ToleranceFit, StillSpansStayExactlyStillWithoutOvershoot) {
