@@ -110,6 +110,26 @@ TEST(ToleranceFit, AutomaticToleranceAndHermiteCurvesHoldTheBound) {
   }
 }
 
+// With shared key times the automatic tolerance fits the keys to the smoothed estimate but
+// measures the bound against the data (ChannelTarget::bound_data): it must still hold, on a
+// noisy capture and on a clean one.
+TEST(ToleranceFit, AutomaticToleranceHoldsTheBoundWithSharedKeys) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  for (const char* name : {"cmu_131_01.bvh", "cmu_01_01.bvh"}) {
+    Result<Clip> clip = bvh::read_file(testing::mocap_dir("bvh") / name);
+    ASSERT_TRUE(clip.ok()) << clip.error().message;
+    if (std::string(name) == "cmu_131_01.bvh") add_jitter(*clip, 0.5, 0.3, 7);
+    for (KeySharing keys : {KeySharing::joint, KeySharing::pose}) {
+      ToleranceOptions options;
+      options.keys = keys;
+      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+      ASSERT_TRUE(fit.ok()) << fit.error().message;
+      expect_within_tolerance(
+          *clip, *fit, std::string(name) + " keys " + std::to_string(static_cast<int>(keys)));
+    }
+  }
+}
+
 TEST(ToleranceFit, JointToleranceBoundsWorldPositions) {
   KEYFIT_REQUIRE_MOCAP("bvh");
   for (const char* name : {"cmu_131_01.bvh", "bandai1_walk_normal_001.bvh"}) {

@@ -49,8 +49,12 @@ constexpr int kBand = 5;  // half-bandwidth: the unknowns of two neighbouring ke
 // A symmetric positive definite banded matrix and its Cholesky factor, in place.
 class BandedSystem {
  public:
-  explicit BandedSystem(int n)
-      : n_(n), a_(static_cast<std::size_t>(n) * (kBand + 1), 0.0), b_(n, 0.0) {}
+  // The storage is the caller's (resized and cleared here), so that the many small solves of
+  // key selection do not each allocate.
+  BandedSystem(int n, std::vector<double>& a, std::vector<double>& b) : n_(n), a_(a), b_(b) {
+    a_.assign(static_cast<std::size_t>(n) * (kBand + 1), 0.0);
+    b_.assign(n, 0.0);
+  }
 
   // A(i, j) for |i - j| <= kBand, stored by the smaller index.
   double& at(int i, int j) {
@@ -88,8 +92,8 @@ class BandedSystem {
 
  private:
   int n_;
-  std::vector<double> a_;
-  std::vector<double> b_;
+  std::vector<double>& a_;
+  std::vector<double>& b_;
 };
 
 // The four coefficients of (v_k, s_out_k, v_k+1, s_in_k+1) at parameter u of segment k.
@@ -109,7 +113,10 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
   values.slope_out.resize(keys, 0.0);
   if (keys == 0) return;
   // Unknown indices per key: value, slope in, slope out (equal unless a corner); -1 if fixed.
-  std::vector<std::array<int, 3>> index(keys, {-1, -1, -1});
+  thread_local std::vector<std::array<int, 3>> index;
+  thread_local std::vector<double> matrix;
+  thread_local std::vector<double> rhs;
+  index.assign(keys, {-1, -1, -1});
   int n = 0;
   for (int k = first_key; k <= last_key; ++k) {
     if (!fixed.fixed.empty() && fixed.fixed[k]) continue;
@@ -118,7 +125,7 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
     index[k][2] = values.is_corner(k) ? n++ : index[k][1];
   }
   if (n == 0) return;
-  BandedSystem system(n);
+  BandedSystem system(n, matrix, rhs);
 
   auto add_row = [&](const std::array<int, 4>& unknown, const std::array<double, 4>& c,
                      double target) {

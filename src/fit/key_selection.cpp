@@ -210,13 +210,16 @@ constexpr std::array<std::array<double, 2>, 8> kHandleShapes = {{{0.75, 0.75},
 double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit, int first_key,
                    int last_key, int* worst_frame = nullptr) {
   const int base = fit.layout.frames[first_key];
-  std::vector<double> curve(fit.layout.frames[last_key] - base + 1);
+  thread_local std::vector<double> curve;  // worst_ratio runs for every trial of a removal
+  curve.resize(fit.layout.frames[last_key] - base + 1);
   double worst = 0;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     evaluate_layout(fit.layout, fit.values[c], first_key, last_key, curve);
     const double tolerance = channels[c].tolerance;
+    const std::span<const double> reference =
+        channels[c].bound_data.empty() ? channels[c].data : channels[c].bound_data;
     for (std::size_t i = 0; i < curve.size(); ++i) {
-      const double error = std::abs(curve[i] - channels[c].data[base + i]);
+      const double error = std::abs(curve[i] - reference[base + i]);
       const double ratio = tolerance > 0 ? error / tolerance : (error > 0 ? 1e300 : 0.0);
       if (ratio > worst) {
         worst = ratio;
@@ -590,8 +593,12 @@ GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame
   refit(channels, fit, 0, layout.key_count() - 1, false);
   insert_until_within(channels, fit);
 
-  // Remove keys where a local refit keeps the bound, in passes until none goes.
-  for (int pass = 0; pass < 4; ++pass) {
+  // Remove keys where a local refit keeps the bound, in passes until none goes. When the keys
+  // are refined against the estimate after (refine_to_estimate, which removes keys itself),
+  // one pass is enough: on cmu_131 with known noise, four end within 0.1% in error and keys,
+  // at twice the cost.
+  const int passes = statistical && options.estimate_band > 0 ? 1 : 4;
+  for (int pass = 0; pass < passes; ++pass) {
     if (!removal_pass(channels, fit, mandatory, options, removal_penalty)) break;
   }
   // A last global refit lowers the squared error; it is kept only if the bound still holds.
@@ -622,6 +629,7 @@ void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
   std::vector<std::vector<double>> estimates(channels.size());
   std::vector<ChannelTarget> targets(channels.begin(), channels.end());
   std::vector<double> hold_curve(frames);
+  const bool shared = channels.size() > 1;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const ChannelTarget& channel = channels[c];
     if (!channel.noisy || !(channel.jitter > 0)) continue;
@@ -636,7 +644,7 @@ void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
                           channel.band_floor),
                  0.5 * channel.tolerance);
     // 1e-9 below the tolerance: the band and the clamp then add up to it despite rounding.
-    const double reach = (channel.tolerance - band) * (1 - 1e-9);
+    const double reach = shared ? 0.9 * channel.tolerance : (channel.tolerance - band) * (1 - 1e-9);
     std::vector<double>& estimate = estimates[c];
     estimate = std::move(smoothed.values);
     evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, hold_curve);
@@ -648,12 +656,16 @@ void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
       estimate[f] = std::clamp(estimate[f], channel.data[f] - reach, channel.data[f] + reach);
     }
     targets[c].data = estimate;
-    targets[c].tolerance = band;
+    if (shared) {
+      targets[c].bound_data = channel.data;
+    } else {
+      targets[c].tolerance = band;
+    }
   }
   std::vector<int> mandatory = std::move(fit.mandatory);
   refit(targets, fit, 0, layout.key_count() - 1, false);
   insert_until_within(targets, fit);
-  for (int pass = 0; pass < 4; ++pass) {
+  for (int pass = 0; pass < 2 && !shared; ++pass) {  // 4 end the same on cmu_131
     if (!removal_pass(targets, fit, mandatory, options, 0.0)) break;
   }
   GroupFit global = fit;

@@ -22,6 +22,9 @@ struct ChannelTarget {
   // The narrowest band of the estimate refinement (SelectionOptions::estimate_band), in the
   // channel's unit: detail of the estimate finer than this is not worth a key.
   double band_floor = 0.0;
+  // When not empty, the bound is measured against these samples instead of `data`, which the
+  // curve is then only fitted to (an estimate of the motion standing in for the samples).
+  std::span<const double> bound_data;
 };
 
 struct SelectionOptions {

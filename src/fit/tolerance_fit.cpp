@@ -232,8 +232,13 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
       const double floor = target.channel_kind(c) == ChannelKind::rotation
                                ? options.auto_rotation_floor
                                : options.auto_translation_floor;
-      targets.push_back({target.channel(c), tolerance[c], result.channels[c].jitter, slope_prior[c],
-                         noisy[c] != 0, 2 * floor});
+      targets.push_back({target.channel(c),
+                         tolerance[c],
+                         result.channels[c].jitter,
+                         slope_prior[c],
+                         noisy[c] != 0,
+                         2 * floor,
+                         {}});
     }
     return targets;
   };
