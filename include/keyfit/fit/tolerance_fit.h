@@ -6,11 +6,14 @@
 // greedy pass that makes each segment as long as the tolerance allows, then rounds of key
 // removal with refits, and insertion where a refit broke the bound. Jumps and corners get
 // keys (a corner with separate in and out slopes); still spans become exact holds, with no
-// overshoot into or out of them. With the automatic tolerance the keys are also a
-// statistical estimate of the motion without its noise: an evenly spaced start at the
-// spacing of lowest Mallows' Cp, keys kept and added where they explain more than noise, and
-// holds only where a constant does as well as the curve. The bound is verified on every frame
-// at the end; keys are added until it holds, so it always does.
+// overshoot into or out of them. With the automatic tolerance the curve is also an estimate
+// of the motion without its noise: keys start evenly spaced at the spacing of lowest Mallows'
+// Cp and stay where they explain more than noise, holds stay only where a constant does as
+// well as the curve, and then the curve follows a smoothing of each channel whose strength
+// is chosen by Cp (smoothing.h) to within half of that smoothing's standard error (never
+// closer than twice the tolerance floors; with shared key times, the keys stay and only the
+// values follow it). The bound is verified on every frame at the end; keys are added until it
+// holds, so it always does.
 #pragma once
 
 #include <optional>
