@@ -89,6 +89,24 @@ TEST(ToleranceFit, BoundHoldsOnEveryFileAndKeyMode) {
   }
 }
 
+// The automatic tolerance (the program's default) in every key mode on every shared file.
+TEST(ToleranceFit, AutomaticToleranceHoldsTheBoundOnEveryFileAndKeyMode) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
+    Result<Clip> clip = bvh::read_file(path);
+    ASSERT_TRUE(clip.ok()) << clip.error().message;
+    for (KeySharing keys : {KeySharing::channel, KeySharing::joint, KeySharing::pose}) {
+      ToleranceOptions options;
+      options.keys = keys;
+      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+      ASSERT_TRUE(fit.ok()) << fit.error().message;
+      expect_within_tolerance(
+          *clip, *fit,
+          path.filename().string() + " keys " + std::to_string(static_cast<int>(keys)));
+    }
+  }
+}
+
 TEST(ToleranceFit, AutomaticToleranceAndHermiteCurvesHoldTheBound) {
   KEYFIT_REQUIRE_MOCAP("bvh");
   for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
