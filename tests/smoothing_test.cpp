@@ -141,6 +141,10 @@ TEST(Smoothing, WithoutNoiseTheDataStay) {
   const std::vector<double> two = {1.0, 2.0};
   EXPECT_EQ(smooth_by_cp(two, 1.0).values, two);
   EXPECT_EQ(whittaker_smooth(two, 5.0, 3).values, two);  // no difference row fits
+  std::vector<double> broken = x;
+  broken[7] = NAN;
+  EXPECT_EQ(smooth_by_cp(broken, 1.0).values.size(), broken.size());
+  EXPECT_TRUE(std::isnan(smooth_by_cp(broken, 1.0).values[7]));
 }
 
 }  // namespace

@@ -199,8 +199,8 @@ Smoothed smooth_by_cp(std::span<const double> values, double noise, const Smooth
   std::vector<double> workspace;
   for (int order : {2, 3}) {
     const Problem problem = problem_of(n, order, breaks);
-    // Cp at lambda = 10^(k/4): every decade first, then the quarter decades either side of the
-    // best decade, then either side of the best of those.
+    // Cp at lambda = 10^(k/4): every decade first, then the half decades either side of the
+    // best so far, then the quarter decades either side of the best of those.
     std::vector<double> cp_at(kSteps, std::numeric_limits<double>::quiet_NaN());
     auto evaluate = [&](int step) {
       if (step < 0 || step >= kSteps || !std::isnan(cp_at[step])) return;
@@ -228,6 +228,9 @@ Smoothed smooth_by_cp(std::span<const double> values, double noise, const Smooth
       evaluate(centre - half);
       evaluate(centre + half);
     }
+  }
+  if (best.values.empty()) {  // no finite Cp: values that are not all finite
+    return {std::vector<double>(values.begin(), values.end()), 0.0, 2, static_cast<double>(n)};
   }
   return best;
 }

@@ -41,8 +41,8 @@ Smoothed whittaker_smooth(std::span<const double> values, double lambda, int ord
 // an unbiased estimate (up to a constant) of the squared error against the motion without
 // the noise. lambda is searched over 10^(k/4) for k = -8 .. 40 (1e-2 .. 1e10, the range in
 // which the banded solve stays accurate): every decade, then the half and quarter decades
-// around the best so far (Cp is smooth in log lambda), 17 solves per order. No noise (noise <= 0)
-// or fewer than 5 frames: the values unchanged, dof = frames.
+// around the best so far (Cp is smooth in log lambda), 17 solves per order. No noise (noise <= 0),
+// fewer than 5 frames or values that are not all finite: the values unchanged, dof = frames.
 Smoothed smooth_by_cp(std::span<const double> values, double noise,
                       const SmoothingBreaks& breaks = {});
 
