@@ -59,7 +59,7 @@ void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
   GroupFit global = fit;
   refit(targets, global, 0, layout.key_count() - 1, false);
   if (worst_ratio(targets, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
-  limit_overshoot(targets, fit);
+  limit_overshoot(targets, fit, channels);  // the data decide where the curve may pass a hold
   fit.mandatory = std::move(mandatory);
 }
 

@@ -315,7 +315,9 @@ bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
 // hence in frames, when handle * slope / (hold - value) is within [0, 3]); the key is then
 // pinned, the rest refitted, and keys are added where that broke the bound, until no segment
 // next to a hold swings past.
-void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit) {
+void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit,
+                     std::span<const ChannelTarget> data) {
+  if (data.empty()) data = channels;
   KeyLayout& layout = fit.layout;
   for (int round = 0; round < 50; ++round) {
     bool pinned = false;
@@ -336,10 +338,10 @@ void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit) {
           if (!swings) continue;
           double data_swing = 0;  // how far the data pass the hold's value, the far way
           for (int f = layout.frames[segment]; f <= layout.frames[segment + 1]; ++f) {
-            const double x = channels[c].data[f] - held;
+            const double x = data[c].data[f] - held;
             data_swing = std::max(data_swing, gap > 0 ? x : (gap < 0 ? -x : std::abs(x)));
           }
-          if (data_swing > channels[c].tolerance) continue;
+          if (data_swing > data[c].tolerance) continue;
           slope = gap != 0 ? std::clamp(handle * slope / gap, 0.0, 3.0) * gap / handle : 0.0;
           if (!values.is_corner(other)) values.slope_in[other] = values.slope_out[other] = slope;
           fit.pinned[other] = 1;

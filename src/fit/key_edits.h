@@ -44,8 +44,11 @@ bool removal_pass(std::span<const ChannelTarget> channels, GroupFit& fit,
                   double penalty);
 
 // Limits the slopes next to holds so that the curve does not pass a hold's value entering
-// or leaving it unless the data do, adding keys where that breaks the bound.
-void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit);
+// or leaving it unless the data do by more than their tolerance, adding keys where that
+// breaks the bound. `data` (default: `channels`) holds the samples and tolerances of that
+// test, when the curve is fitted to something else (an estimate of the motion).
+void limit_overshoot(std::span<const ChannelTarget> channels, GroupFit& fit,
+                     std::span<const ChannelTarget> data = {});
 
 // A fit over `frames` (handles at a third) with every key's value, slope and flag zero, for
 // `channels` channels.
