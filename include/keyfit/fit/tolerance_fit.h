@@ -56,7 +56,8 @@ struct ToleranceOptions {
   // that Gaussian noise reaches in N frames, so no key is spent on a noise sample.
   std::optional<double> auto_tolerance_jitter;
   // Lower bounds of the automatic tolerance, in degrees and length units, for clean data
-  // whose jitter is below the file's number precision. Defaults 0.05 and 0.01.
+  // whose jitter is below the file's number precision; twice them is the narrowest band in
+  // which the curve follows the smoothed estimate. Defaults 0.05 and 0.01.
   double auto_rotation_floor = 0.05;
   double auto_translation_floor = 0.01;
   KeySharing keys = KeySharing::channel;    // Default channel.
