@@ -70,17 +70,16 @@ void expect_within_tolerance(const Clip& input, const ToleranceFit& fit, const s
   }
 }
 
-TEST(ToleranceFit, BoundHoldsOnEveryFileAndKeyMode) {
-  KEYFIT_REQUIRE_MOCAP("bvh");
+// reduce_to_tolerance with `options` in every key mode on every shared BVH file, the bound
+// checked by expect_within_tolerance.
+void expect_bound_on_every_file_and_key_mode(const ToleranceOptions& options) {
   for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
     Result<Clip> clip = bvh::read_file(path);
     ASSERT_TRUE(clip.ok()) << clip.error().message;
     for (KeySharing keys : {KeySharing::channel, KeySharing::joint, KeySharing::pose}) {
-      ToleranceOptions options;
-      options.keys = keys;
-      options.rotation_tolerance = 0.5;
-      options.translation_tolerance = 0.5;
-      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+      ToleranceOptions with_keys = options;
+      with_keys.keys = keys;
+      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, with_keys);
       ASSERT_TRUE(fit.ok()) << fit.error().message;
       expect_within_tolerance(
           *clip, *fit,
@@ -89,22 +88,18 @@ TEST(ToleranceFit, BoundHoldsOnEveryFileAndKeyMode) {
   }
 }
 
+TEST(ToleranceFit, BoundHoldsOnEveryFileAndKeyMode) {
+  KEYFIT_REQUIRE_MOCAP("bvh");
+  ToleranceOptions options;
+  options.rotation_tolerance = 0.5;
+  options.translation_tolerance = 0.5;
+  expect_bound_on_every_file_and_key_mode(options);
+}
+
 // The automatic tolerance (the program's default) in every key mode on every shared file.
 TEST(ToleranceFit, AutomaticToleranceHoldsTheBoundOnEveryFileAndKeyMode) {
   KEYFIT_REQUIRE_MOCAP("bvh");
-  for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
-    Result<Clip> clip = bvh::read_file(path);
-    ASSERT_TRUE(clip.ok()) << clip.error().message;
-    for (KeySharing keys : {KeySharing::channel, KeySharing::joint, KeySharing::pose}) {
-      ToleranceOptions options;
-      options.keys = keys;
-      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
-      ASSERT_TRUE(fit.ok()) << fit.error().message;
-      expect_within_tolerance(
-          *clip, *fit,
-          path.filename().string() + " keys " + std::to_string(static_cast<int>(keys)));
-    }
-  }
+  expect_bound_on_every_file_and_key_mode({});
 }
 
 TEST(ToleranceFit, AutomaticToleranceAndHermiteCurvesHoldTheBound) {

@@ -16,7 +16,6 @@ void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
   const int frames = layout.frames.back() + 1;
   std::vector<std::vector<double>> estimates(channels.size());
   std::vector<ChannelTarget> targets(channels.begin(), channels.end());
-  std::vector<double> hold_curve(frames);
   const bool shared = channels.size() > 1;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const ChannelTarget& channel = channels[c];
@@ -35,10 +34,10 @@ void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
     const double reach = shared ? 0.9 * channel.tolerance : (channel.tolerance - band) * (1 - 1e-9);
     std::vector<double>& estimate = estimates[c];
     estimate = std::move(smoothed.values);
-    evaluate_layout(layout, fit.values[c], 0, layout.key_count() - 1, hold_curve);
-    for (int k = 0; k + 1 < layout.key_count(); ++k) {
+    for (int k = 0; k + 1 < layout.key_count(); ++k) {  // a hold is flat at its keys' value
       if (!fit.still[k]) continue;
-      for (int f = layout.frames[k]; f <= layout.frames[k + 1]; ++f) estimate[f] = hold_curve[f];
+      std::fill(estimate.begin() + layout.frames[k], estimate.begin() + layout.frames[k + 1] + 1,
+                fit.values[c].value[k]);
     }
     for (int f = 0; f < frames; ++f) {
       estimate[f] = std::clamp(estimate[f], channel.data[f] - reach, channel.data[f] + reach);

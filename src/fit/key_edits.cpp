@@ -69,8 +69,6 @@ void copy_values(GroupFit& fit, int to, const GroupFit& source, int from) {
   }
 }
 
-}  // namespace
-
 // Adds keys at `frames` (sorted; frames that are keys already are skipped) in one merge. A new
 // key starts with the value of the key before it; the segments it splits get handles at a
 // third of their interval, the others keep theirs (refined in weighted mode).
@@ -108,8 +106,6 @@ void insert_at(GroupFit& fit, const std::vector<int>& frames) {
   }
   fit = std::move(merged);
 }
-
-namespace {
 
 // Time-handle shapes tried for a merged segment in weighted mode, as multiples of the
 // interval (1, 1 is the third-of-interval handle); nearest to it first.

@@ -21,9 +21,6 @@ void refit(std::span<const ChannelTarget> channels, GroupFit& fit, int first, in
 double worst_ratio(std::span<const ChannelTarget> channels, const GroupFit& fit, int first_key,
                    int last_key, int* worst_frame = nullptr);
 
-// Adds keys at `frames` (sorted; frames that are keys already are skipped) in one merge.
-void insert_at(GroupFit& fit, const std::vector<int>& frames);
-
 // Inserts a key at the worst frame of each segment that breaks the bound and refits, until
 // none does.
 void insert_until_within(std::span<const ChannelTarget> channels, GroupFit& fit);

@@ -219,7 +219,8 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   // finer detail of a clean capture is not worth keys. Measured on cmu_131 with 0.5 deg / 0.3
   // units of known noise (bench/filtering.cpp): bands of 0.35, 0.5 and 0.7 standard errors give
   // 0.074-0.076 units and 0.192-0.193 deg RMS against the clean clip, with 7.9%, 7.2% and 6.4%
-  // keys; twice the floors keeps 15% of cmu_01_01's samples as keys, the floors 18%.
+  // keys; twice the floors keeps 15% of cmu_01_01's samples as keys (the floors kept 18% while
+  // keys were still also inserted by Cp against the data).
   const bool automatic_rotation = !options.rotation_tolerance && !options.joint_tolerance;
   const bool automatic_translation = !options.translation_tolerance && !options.joint_tolerance;
   if (automatic_rotation && automatic_translation) {
