@@ -19,7 +19,7 @@
 // below the noise, which would only make the model less exactly Gaussian.
 //
 // Methods, each given the noisy clip:
-//   keyfit    reduce_to_tolerance (default ToleranceOptions unless options say otherwise); its
+//   keyfit    reduce (default ReduceSettings unless options say otherwise); its
 //             keys sampled at every frame (sample_keyed_clip).
 //   butter    zero-phase 4th-order Butterworth low-pass (butterworth_lowpass, no correction
 //             for the two passes: -6 dB at the cutoff) at 4, 6, 8, 10 and 12 Hz, on every
@@ -55,10 +55,10 @@
 #include <vector>
 
 #include "keyfit/fit/filters.h"
-#include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/io/formats.h"
 #include "keyfit/metrics.h"
 #include "keyfit/noise.h"
+#include "keyfit/reduce.h"
 #include "keyfit/rotation.h"
 
 namespace keyfit {
@@ -160,15 +160,15 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// The options that differ from ToleranceOptions' defaults, for the table.
-std::string describe(const ToleranceOptions& options) {
+// The options that differ from ReduceSettings' defaults, for the table.
+std::string describe(const ReduceSettings& options) {
   std::vector<std::string> parts;
-  if (options.rotation_tolerance)
-    parts.push_back(fmt::format("rot tol {:g}", *options.rotation_tolerance));
-  if (options.translation_tolerance)
-    parts.push_back(fmt::format("trans tol {:g}", *options.translation_tolerance));
-  if (options.auto_tolerance_jitter)
-    parts.push_back(fmt::format("auto {:g} sigma", *options.auto_tolerance_jitter));
+  if (options.bounds.rotation)
+    parts.push_back(fmt::format("rot tol {:g}", *options.bounds.rotation));
+  if (options.bounds.translation)
+    parts.push_back(fmt::format("trans tol {:g}", *options.bounds.translation));
+  if (options.automatic.jitter_factor)
+    parts.push_back(fmt::format("auto {:g} sigma", *options.automatic.jitter_factor));
   if (options.keys == KeySharing::joint) parts.push_back("joint keys");
   if (options.keys == KeySharing::pose) parts.push_back("pose keys");
   if (options.curve == CurveModel::hermite) parts.push_back("hermite");
@@ -176,13 +176,13 @@ std::string describe(const ToleranceOptions& options) {
 }
 
 Row keyfit_row(const Clip& clean, const Clip& noisy, const std::vector<bool>& flips,
-               const ToleranceOptions& options, double& key_share) {
+               const ReduceSettings& options, double& key_share) {
   const std::string setting = describe(options);
   Row row;
   row.method = "keyfit";
   row.setting = setting;
   const auto start = Clock::now();
-  Result<ToleranceFit> fit = reduce_to_tolerance(noisy, options);
+  Result<Reduction> fit = reduce(noisy, options);
   row.seconds = seconds_since(start);
   if (!fit) {
     row.note = fit.error().message;
@@ -197,7 +197,7 @@ Row keyfit_row(const Clip& clean, const Clip& noisy, const std::vector<bool>& fl
     keys += count;
     rotation_keys += rotation ? count : 0.0;
     rotation_channels += rotation ? 1.0 : 0.0;
-    const ToleranceChannelReport& report = fit->channels[static_cast<std::size_t>(c)];
+    const ChannelFigures& report = fit->channels[static_cast<std::size_t>(c)];
     tolerance[rotation].push_back(report.tolerance);
     jitter[rotation].push_back(report.jitter);
   }
@@ -223,7 +223,7 @@ struct Options {
   double translation_noise = 0.3;
   std::uint64_t seed = 20261214;
   bool markdown = false;
-  ToleranceOptions fit;
+  ReduceSettings fit;
 };
 
 // The lowest figure of any filter in each metric (NaN where no filter has one).
@@ -407,13 +407,13 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the noise")->capture_default_str();
   app.add_flag("--markdown", options.markdown, "Print Markdown tables");
-  app.add_option("--rotation-tolerance", options.fit.rotation_tolerance,
+  app.add_option("--rotation-tolerance", options.fit.bounds.rotation,
                  "keyfit: tolerance on rotations, degrees (default automatic)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--translation-tolerance", options.fit.translation_tolerance,
+  app.add_option("--translation-tolerance", options.fit.bounds.translation,
                  "keyfit: tolerance on translations, file units (default automatic)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--auto-factor", options.fit.auto_tolerance_jitter,
+  app.add_option("--auto-factor", options.fit.automatic.jitter_factor,
                  "keyfit: automatic tolerance in jitter deviations (default sqrt(2 ln N) + 0.5)")
       ->check(CLI::PositiveNumber);
   std::string keys = "channel";

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's method on every BVH file of a folder: frames, channels, initial and final keys,
-# iterations, RMS and maximum error per channel kind, seconds.
+# iterations, RMS and maximum error per channel kind, seconds; read from the run's summary
+# (`keyfit reduce --summary`, docs/summary-format.md).
 #   bash bench/paper_table.sh [DIR] [extra keyfit reduce options]
 set -euo pipefail
 dir=${1:-"$(dirname "$0")/../../shared/mocap/bvh"}
@@ -12,15 +13,17 @@ printf '| file | frames | channels | initial keys | final keys | iterations (mea
 printf '|---|---|---|---|---|---|---|---|---|\n'
 for f in "$dir"/*.bvh; do
   name=$(basename "$f" .bvh)
-  "$keyfit" reduce "$f" --method paper -o "$out/$name.json" --quiet "$@" > "$out/$name.txt"
-  awk -v name="$name" '
-    /^channels:/ { channels=$2; frames=substr($3,2) }
-    /^initial keys:/ { initial=$3 " " $4 }
-    /^keys:/ { keys=$2 " " $3 }
-    /^iterations:/ { iter=$2 ", " $7 }
-    /^rotation:/ { rot=$3 " / " $6 }
-    /^translation:/ { tra=$3 " / " $6 }
-    /^time:/ { t=$2 }
-    END { printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", name, frames, channels, initial, keys, iter, rot, tra, t }
-  ' "$out/$name.txt" | sed 's/(//g; s/)//g'
+  "$keyfit" reduce "$f" --method paper -o "$out/$name.json" --summary "$out/$name.summary.json" \
+    --quiet "$@" > /dev/null
+  python3 - "$name" "$out/$name.summary.json" <<'PY'
+import json, sys
+name, path = sys.argv[1], sys.argv[2]
+s = json.load(open(path))
+t, m = s["totals"], s["method_figures"]
+share = lambda n: f"{n} {100.0 * n / t['samples']:.2f}%"
+kind = lambda k: f"{t[k]['rms']:.5g} / {t[k]['max']:.5g}" if t[k]["channels"] else "-"
+print(f"| {name} | {s['frames']} | {len(s['channels'])} | {share(m['initial_keys'])} | "
+      f"{share(t['keys'])} | {m['iterations_mean']:.1f}, {m['iterations_max']} | "
+      f"{kind('rotation')} | {kind('translation')} | {s['seconds']:.3f} |")
+PY
 done

@@ -14,7 +14,7 @@
 // how a method parametrises rotations, which matters for Blender (below).
 //
 // Methods:
-//   default  reduce_to_tolerance with rotation_tolerance = translation_tolerance = T. Printed
+//   default  reduce with rotation_tolerance = translation_tolerance = T. Printed
 //            against the input; the note gives the error against the fit's `target` clip
 //            (what the curves were fitted to).
 //   paper    reduce_paper with default options; it has no tolerance (column '-'), so it runs
@@ -32,7 +32,7 @@
 //            Skipped with a note when no result exists. Its seconds are the decimate step only.
 //
 // --pose: for K = 5%, 10% and 15% of the frames, Salient Poses (baselines.h, exactly K keys,
-// minimax chord error of the joint positions) against reduce_to_tolerance with keys = pose.
+// minimax chord error of the joint positions) against reduce with keys = pose.
 // keyfit's pose mode takes a world-space joint tolerance, not a key count, so the tolerance is
 // found by bisection: the smallest joint tolerance (to 1%, at most 14 fits) whose key count is
 // at most K, and of the fits tried with at most K keys the one of lowest error is reported.
@@ -58,9 +58,9 @@
 
 #include "baselines.h"
 #include "keyfit/fit/paper.h"
-#include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/io/bvh.h"
 #include "keyfit/metrics.h"
+#include "keyfit/reduce.h"
 #include "keyfit/rotation.h"
 
 namespace keyfit {
@@ -191,12 +191,12 @@ Measurement measure_keyed(const Clip& clip, const KeyedClip& keyed, double secon
 }
 
 Measurement run_default(const Clip& raw, const Clip& clip, double tolerance, int threads) {
-  ToleranceOptions options;
-  options.rotation_tolerance = tolerance;
-  options.translation_tolerance = tolerance;
+  ReduceSettings options;
+  options.bounds.rotation = tolerance;
+  options.bounds.translation = tolerance;
   options.threads = threads;
   const auto start = Clock::now();
-  Result<ToleranceFit> fit = reduce_to_tolerance(raw, options);
+  Result<Reduction> fit = reduce(raw, options);
   const double seconds = seconds_since(start);
   if (!fit) {
     Measurement m;
@@ -351,11 +351,11 @@ PoseFit keyfit_pose_at_most(const Clip& raw, const Clip& clip, int keys, double 
                             int threads) {
   PoseFit best;
   const auto fit_at = [&](double tolerance) -> std::optional<std::pair<int, KeyedClip>> {
-    ToleranceOptions options;
+    ReduceSettings options;
     options.keys = KeySharing::pose;
-    options.joint_tolerance = tolerance;
+    options.bounds.joint = tolerance;
     options.threads = threads;
-    Result<ToleranceFit> fit = reduce_to_tolerance(raw, options);
+    Result<Reduction> fit = reduce(raw, options);
     ++best.fits;
     if (!fit) {
       best.note = fit.error().message;

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/io/bvh.h"
+#include "keyfit/reduce.h"
 
 namespace keyfit {
 namespace {
@@ -31,11 +31,11 @@ void ToleranceWholeFile(benchmark::State& state, const char* name) {
     return;
   }
   const Clip clip = repeated(*read, static_cast<int>(state.range(0)));
-  ToleranceOptions options;
+  ReduceSettings options;
   options.threads = static_cast<int>(state.range(1));
   int keys = 0;
   for (auto _ : state) {
-    Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+    Result<Reduction> fit = reduce(clip, options);
     keys = fit ? fit->keyed.key_count() : 0;
   }
   state.counters["frames"] = clip.frame_count;

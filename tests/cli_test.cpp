@@ -2,6 +2,7 @@
 // 1 failed input or output, 2 usage error), "keyfit: error: ..." on standard error, outputs
 // that appear only when complete (no partial output, no temporary files left behind), outputs
 // that never overwrite the input, and what each command prints and writes.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -580,6 +581,73 @@ TEST(Cli, ReduceFailingOnALaterOutputLeavesNoOutputs) {
   }
 }
 
+// The keys of every channel in a key file.
+std::size_t key_count(const fs::path& keys) {
+  const nlohmann::json document = nlohmann::json::parse(read_file(keys));
+  std::size_t count = 0;
+  for (const nlohmann::json& channel : document.at("channels")) {
+    count += channel.at("keys").size();
+  }
+  return count;
+}
+
+// --summary writes the run's figures as documented (docs/summary-format.md), next to the keys.
+TEST(Cli, ReduceWritesTheSummary) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = write_sample(dir, "1", "walk.bvh");
+  const fs::path keys = dir / "walk.keys.json";
+  const fs::path summary = dir / "walk.summary.json";
+  const RunResult run = run_keyfit({"reduce", input.string(), "-o", keys.string(), "--summary",
+                                    summary.string(), "--rotation-tolerance", "0.5", "-q"});
+  SCOPED_TRACE(describe(run));
+  ASSERT_EQ(run.exit_code, 0);
+  EXPECT_NE(run.out.find("wrote " + summary.string() + "\n"), std::string::npos);
+  const nlohmann::json s = nlohmann::json::parse(read_file(summary));
+  EXPECT_EQ(s.at("format"), "keyfit.summary");
+  EXPECT_EQ(s.at("version"), 1);
+  EXPECT_EQ(s.at("input"), input.string());
+  EXPECT_EQ(s.at("method"), "default");
+  EXPECT_EQ(s.at("settings").at("rotation_tolerance"), 0.5);
+  EXPECT_EQ(s.at("frames"), 120);
+  EXPECT_EQ(s.at("totals").at("keys"), key_count(keys));
+  std::size_t channel_keys = 0;
+  for (const nlohmann::json& channel : s.at("channels")) {
+    for (const char* field :
+         {"joint", "channel", "kind", "jitter", "tolerance", "keys", "rms", "max", "max_frame"}) {
+      EXPECT_TRUE(channel.contains(field)) << field;
+    }
+    if (channel.at("kind") == "rotation") {
+      EXPECT_LE(channel.at("max").get<double>(), 0.5 + 1e-9);
+    }
+    channel_keys += channel.at("keys").get<std::size_t>();
+  }
+  EXPECT_EQ(channel_keys, key_count(keys));
+  // The printed figures are the summary's.
+  const std::string keys_line = fmt::format("keys:          {} (", channel_keys);
+  EXPECT_NE(run.out.find(keys_line), std::string::npos) << keys_line;
+}
+
+TEST(Cli, ReduceSummaryUsageErrors) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  const std::string keys = (dir / "k.json").string();
+  const RunResult txt =
+      run_keyfit({"reduce", input.string(), "-o", keys, "--summary", (dir / "s.txt").string()});
+  EXPECT_EQ(txt.exit_code, 2);
+  EXPECT_NE(txt.err.find("--summary writes JSON: expected a .json file, got "), std::string::npos)
+      << txt.err;
+  expect_usage_error({"reduce", input.string(), "-o", keys, "--summary", keys});
+  expect_usage_error({"reduce", input.string(), "-o", keys, "--summary", input.string()});
+  expect_usage_error({"reduce", input.string(), "-o", keys, "--summary"});
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"good.bvh"});
+  // A summary that cannot be placed fails the run before anything is written.
+  const RunResult missing = run_keyfit({"reduce", input.string(), "-q", "-o", keys, "--summary",
+                                        (dir / "missing" / "s.json").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(listing(dir), std::vector<std::string>{"good.bvh"});
+}
+
 // "k.json" and "./k.json" are one output (weakly_canonical alone would tell them apart).
 TEST(Cli, ReduceRefusesTheSameOutputSpelledTwoWays) {
   const fs::path dir = scratch_dir();
@@ -592,16 +660,6 @@ TEST(Cli, ReduceRefusesTheSameOutputSpelledTwoWays) {
 
 // ---------------------------------------------------------------------------------------
 // reduce: the default method's preparation of the data (--lowpass, --lowpass-order, --despike)
-
-// The keys of every channel in a key file.
-std::size_t key_count(const fs::path& keys) {
-  const nlohmann::json document = nlohmann::json::parse(read_file(keys));
-  std::size_t count = 0;
-  for (const nlohmann::json& channel : document.at("channels")) {
-    count += channel.at("keys").size();
-  }
-  return count;
-}
 
 // Runs `keyfit reduce input -o output` with more options, expecting success.
 RunResult reduce_ok(const fs::path& input, const fs::path& output,

@@ -1,4 +1,4 @@
-// The default method's preparation of the data (ToleranceOptions::lowpass_hz, lowpass_order,
+// The default method's preparation of the data (ReduceSettings::lowpass_hz, lowpass_order,
 // despike): what the curves are fitted to (ToleranceFit::target), that the keys stay within
 // the tolerance of it, and the errors for impossible settings.
 #include <gtest/gtest.h>
@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "keyfit/fit/filters.h"
-#include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/keyed_clip.h"
+#include "keyfit/reduce.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 
@@ -65,7 +65,7 @@ double largest_step(std::span<const double> values) {
 // The keys as written, sampled at every frame with keyfit's evaluator, are within each
 // channel's reported tolerance of the target, and the reported maximum error is the one
 // measured here.
-void expect_keys_within_tolerance_of_target(const ToleranceFit& fit) {
+void expect_keys_within_tolerance_of_target(const Reduction& fit) {
   ASSERT_TRUE(validate_keyed_clip(fit.keyed).ok());
   const Clip curves = sample_keyed_clip(fit.keyed);
   ASSERT_EQ(curves.channel_count(), fit.target.channel_count());
@@ -79,7 +79,7 @@ void expect_keys_within_tolerance_of_target(const ToleranceFit& fit) {
       ASSERT_LE(error, tolerance * (1 + 1e-9)) << fit.target.channel_label(c) << " frame " << f;
       worst = std::max(worst, error);
     }
-    EXPECT_NEAR(fit.channels[c].max_error, worst, 1e-12) << fit.target.channel_label(c);
+    EXPECT_NEAR(fit.channels[c].max, worst, 1e-12) << fit.target.channel_label(c);
   }
 }
 
@@ -91,14 +91,14 @@ TEST(Prefilter, LowpassTargetIsTheButterworthOfTheUnwrappedChannels) {
   EXPECT_GT(largest_step(clip.channel(3)), 300);
   EXPECT_GT(largest_step(clip.channel(5)), 300);
 
-  ToleranceOptions automatic;
-  automatic.lowpass_hz = 6;
-  ToleranceOptions explicit_tolerance = automatic;
-  explicit_tolerance.rotation_tolerance = 0.2;
-  explicit_tolerance.translation_tolerance = 0.05;
-  for (const ToleranceOptions& options : {automatic, explicit_tolerance}) {
-    SCOPED_TRACE(options.rotation_tolerance ? "explicit tolerance" : "automatic tolerance");
-    Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+  ReduceSettings automatic;
+  automatic.prefilter.lowpass_hz = 6;
+  ReduceSettings explicit_tolerance = automatic;
+  explicit_tolerance.bounds.rotation = 0.2;
+  explicit_tolerance.bounds.translation = 0.05;
+  for (const ReduceSettings& options : {automatic, explicit_tolerance}) {
+    SCOPED_TRACE(options.bounds.rotation ? "explicit tolerance" : "automatic tolerance");
+    Result<Reduction> fit = reduce(clip, options);
     ASSERT_TRUE(fit.ok()) << fit.error().message;
     ASSERT_EQ(fit->target.channel_count(), 6);
     ASSERT_EQ(fit->target.frame_count, clip.frame_count);
@@ -140,11 +140,11 @@ TEST(Prefilter, LowpassOrderIsTheButterworthOrder) {
   std::vector<std::vector<double>> previous;
   for (int order : {1, 2, 4, 8}) {
     SCOPED_TRACE("order " + std::to_string(order));
-    ToleranceOptions options;
-    options.lowpass_hz = 6;
-    options.lowpass_order = order;
-    options.rotation_tolerance = 0.1;
-    Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+    ReduceSettings options;
+    options.prefilter.lowpass_hz = 6;
+    options.prefilter.lowpass_order = order;
+    options.bounds.rotation = 0.1;
+    Result<Reduction> fit = reduce(clip, options);
     ASSERT_TRUE(fit.ok()) << fit.error().message;
     std::vector<std::vector<double>> targets;
     for (int c = 0; c < 3; ++c) {
@@ -197,12 +197,12 @@ Clip spiky_clip() {
 
 TEST(Prefilter, DespikeReplacesIsolatedSpikesAndSavesKeys) {
   const Clip clip = spiky_clip();
-  ToleranceOptions plain;
-  plain.rotation_tolerance = 1.0;
-  ToleranceOptions despiking = plain;
-  despiking.despike = true;
-  Result<ToleranceFit> without = reduce_to_tolerance(clip, plain);
-  Result<ToleranceFit> with = reduce_to_tolerance(clip, despiking);
+  ReduceSettings plain;
+  plain.bounds.rotation = 1.0;
+  ReduceSettings despiking = plain;
+  despiking.prefilter.despike = true;
+  Result<Reduction> without = reduce(clip, plain);
+  Result<Reduction> with = reduce(clip, despiking);
   ASSERT_TRUE(without.ok()) << without.error().message;
   ASSERT_TRUE(with.ok()) << with.error().message;
 
@@ -238,11 +238,11 @@ TEST(Prefilter, DespikeReplacesIsolatedSpikesAndSavesKeys) {
 TEST(Prefilter, DespikeComesBeforeTheLowpass) {
   // Filtered first, a spike would be smeared over its neighbours and no longer be one.
   const Clip clip = spiky_clip();
-  ToleranceOptions options;
-  options.rotation_tolerance = 0.5;
-  options.despike = true;
-  options.lowpass_hz = 8;
-  Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+  ReduceSettings options;
+  options.bounds.rotation = 0.5;
+  options.prefilter.despike = true;
+  options.prefilter.lowpass_hz = 8;
+  Result<Reduction> fit = reduce(clip, options);
   ASSERT_TRUE(fit.ok()) << fit.error().message;
   EXPECT_EQ(fit->channels[0].despiked, 3);
   for (int c = 0; c < 3; ++c) {
@@ -292,19 +292,19 @@ TEST(Prefilter, RejectsImpossibleLowpassSettings) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.message);
-    ToleranceOptions options;
-    options.lowpass_hz = c.hz;
-    options.lowpass_order = c.order;
-    Result<ToleranceFit> fit = reduce_to_tolerance(*c.clip, options);
+    ReduceSettings options;
+    options.prefilter.lowpass_hz = c.hz;
+    options.prefilter.lowpass_order = c.order;
+    Result<Reduction> fit = reduce(*c.clip, options);
     ASSERT_FALSE(fit.ok());
     EXPECT_EQ(fit.error().message, c.message);
   }
   // Just inside the limits is accepted.
   for (const auto& [hz, order] : {std::pair{59.9, 1}, std::pair{0.5, 8}}) {
-    ToleranceOptions options;
-    options.lowpass_hz = hz;
-    options.lowpass_order = order;
-    Result<ToleranceFit> fit = reduce_to_tolerance(at120, options);
+    ReduceSettings options;
+    options.prefilter.lowpass_hz = hz;
+    options.prefilter.lowpass_order = order;
+    Result<Reduction> fit = reduce(at120, options);
     EXPECT_TRUE(fit.ok()) << hz << " Hz order " << order << ": " << fit.error().message;
   }
 }

@@ -1,5 +1,3 @@
-#include "keyfit/fit/tolerance_fit.h"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,6 +9,7 @@
 #include "keyfit/io/keys_json.h"
 #include "keyfit/kinematics.h"
 #include "keyfit/noise.h"
+#include "keyfit/reduce.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 
@@ -50,7 +49,7 @@ Clip one_channel_clip(const std::vector<double>& values, double fps = 120) {
 
 // Every channel of `fit` within its tolerance at every frame of `input`, checked on the key
 // file as written, read back and evaluated independently; rotations modulo 360.
-void expect_within_tolerance(const Clip& input, const ToleranceFit& fit, const std::string& what) {
+void expect_within_tolerance(const Clip& input, const Reduction& fit, const std::string& what) {
   ASSERT_TRUE(validate_keyed_clip(fit.keyed).ok()) << what;
   Result<KeyedClip> keys = keys_json::parse(keys_json::format(fit.keyed), what, input.skeleton);
   ASSERT_TRUE(keys.ok()) << keys.error().message;
@@ -72,14 +71,14 @@ void expect_within_tolerance(const Clip& input, const ToleranceFit& fit, const s
 
 // reduce_to_tolerance with `options` in every key mode on every shared BVH file, the bound
 // checked by expect_within_tolerance.
-void expect_bound_on_every_file_and_key_mode(const ToleranceOptions& options) {
+void expect_bound_on_every_file_and_key_mode(const ReduceSettings& options) {
   for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
     Result<Clip> clip = bvh::read_file(path);
     ASSERT_TRUE(clip.ok()) << clip.error().message;
     for (KeySharing keys : {KeySharing::channel, KeySharing::joint, KeySharing::pose}) {
-      ToleranceOptions with_keys = options;
+      ReduceSettings with_keys = options;
       with_keys.keys = keys;
-      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, with_keys);
+      Result<Reduction> fit = reduce(*clip, with_keys);
       ASSERT_TRUE(fit.ok()) << fit.error().message;
       expect_within_tolerance(
           *clip, *fit,
@@ -90,9 +89,9 @@ void expect_bound_on_every_file_and_key_mode(const ToleranceOptions& options) {
 
 TEST(ToleranceFit, BoundHoldsOnEveryFileAndKeyMode) {
   KEYFIT_REQUIRE_MOCAP("bvh");
-  ToleranceOptions options;
-  options.rotation_tolerance = 0.5;
-  options.translation_tolerance = 0.5;
+  ReduceSettings options;
+  options.bounds.rotation = 0.5;
+  options.bounds.translation = 0.5;
   expect_bound_on_every_file_and_key_mode(options);
 }
 
@@ -107,9 +106,9 @@ TEST(ToleranceFit, AutomaticToleranceAndHermiteCurvesHoldTheBound) {
   for (const auto& path : testing::mocap_files("bvh", ".bvh")) {
     Result<Clip> clip = bvh::read_file(path);
     ASSERT_TRUE(clip.ok()) << clip.error().message;
-    ToleranceOptions options;
+    ReduceSettings options;
     options.curve = CurveModel::hermite;
-    Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+    Result<Reduction> fit = reduce(*clip, options);
     ASSERT_TRUE(fit.ok()) << fit.error().message;
     expect_within_tolerance(*clip, *fit, path.filename().string());
     // Hermite curves keep every time handle at a third of its interval.
@@ -133,9 +132,9 @@ TEST(ToleranceFit, AutomaticToleranceHoldsTheBoundWithSharedKeys) {
     ASSERT_TRUE(clip.ok()) << clip.error().message;
     if (std::string(name) == "cmu_131_01.bvh") add_jitter(*clip, 0.5, 0.3, 7);
     for (KeySharing keys : {KeySharing::joint, KeySharing::pose}) {
-      ToleranceOptions options;
+      ReduceSettings options;
       options.keys = keys;
-      Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+      Result<Reduction> fit = reduce(*clip, options);
       ASSERT_TRUE(fit.ok()) << fit.error().message;
       expect_within_tolerance(
           *clip, *fit, std::string(name) + " keys " + std::to_string(static_cast<int>(keys)));
@@ -148,9 +147,9 @@ TEST(ToleranceFit, JointToleranceBoundsWorldPositions) {
   for (const char* name : {"cmu_131_01.bvh", "bandai1_walk_normal_001.bvh"}) {
     Result<Clip> clip = bvh::read_file(testing::mocap_dir("bvh") / name);
     ASSERT_TRUE(clip.ok()) << clip.error().message;
-    ToleranceOptions options;
-    options.joint_tolerance = 0.5;
-    Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+    ReduceSettings options;
+    options.bounds.joint = 0.5;
+    Result<Reduction> fit = reduce(*clip, options);
     ASSERT_TRUE(fit.ok()) << fit.error().message;
     const Clip fitted = sample_keyed_clip(fit->keyed);
     std::vector<double> a;
@@ -180,10 +179,10 @@ TEST(ToleranceFit, ExactHermiteDataIsRecoveredWithItsKeys) {
   }
   std::vector<double> data(121);
   sample(truth, data);
-  ToleranceOptions options;
-  options.rotation_tolerance = 1e-6;
+  ReduceSettings options;
+  options.bounds.rotation = 1e-6;
   options.curve = CurveModel::hermite;
-  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+  Result<Reduction> fit = reduce(one_channel_clip(data), options);
   ASSERT_TRUE(fit.ok());
   const auto& keys = fit->keyed.channels[0].keys;
   ASSERT_EQ(keys.size(), 5u);
@@ -203,7 +202,7 @@ TEST(ToleranceFit, JitterIsAveragedNotFollowed) {
     clean[f] = 30 * std::sin(f * 2 * M_PI / 300) + 10 * std::sin(f * 2 * M_PI / 97);
     noisy[f] = clean[f] + noise(random);
   }
-  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(noisy), {});
+  Result<Reduction> fit = reduce(one_channel_clip(noisy), {});
   ASSERT_TRUE(fit.ok());
   const auto& keys = fit->keyed.channels[0].keys;
   EXPECT_LT(keys.size(), 1200u / 10);  // fewer than 10% of the frames
@@ -229,7 +228,7 @@ TEST(ToleranceFit, AutomaticToleranceFiltersBetterThanTheBestButterworth) {
   unwrap_rotations(clean);
   Clip noisy = *read;
   add_jitter(noisy, 0.5, 0.3, 20261214);
-  Result<ToleranceFit> fit = reduce_to_tolerance(noisy, {});
+  Result<Reduction> fit = reduce(noisy, {});
   ASSERT_TRUE(fit.ok());
   EXPECT_LE(fit->keyed.key_count(), 0.10 * clean.channel_count() * clean.frame_count);
 
@@ -279,9 +278,9 @@ TEST(ToleranceFit, StillSpansStayExactlyStillWithoutOvershoot) {
     if (f >= 300) v = 60 - 0.3 * (f - 300);
     data[f] = v + noise(random);
   }
-  ToleranceOptions options;
-  options.rotation_tolerance = 0.3;
-  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+  ReduceSettings options;
+  options.bounds.rotation = 0.3;
+  Result<Reduction> fit = reduce(one_channel_clip(data), options);
   ASSERT_TRUE(fit.ok());
   const auto& keys = fit->keyed.channels[0].keys;
   // The holds (frames 0 to 100 and 200 to 300, give or take the smooth blends into them) are
@@ -315,9 +314,9 @@ TEST(ToleranceFit, NoOvershootIntoAHold) {
           f < stop ? speed * stop * std::pow((stop - f) / double(stop), power) : 0;
       data[f] = 50 - approach + noise * gaussian(random);
     }
-    ToleranceOptions options;
-    if (trial % 2) options.rotation_tolerance = 0.5;
-    Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+    ReduceSettings options;
+    if (trial % 2) options.bounds.rotation = 0.5;
+    Result<Reduction> fit = reduce(one_channel_clip(data), options);
     ASSERT_TRUE(fit.ok());
     const auto& keys = fit->keyed.channels[0].keys;
     // The first hold: two keys of one value with flat tangents.
@@ -353,13 +352,13 @@ TEST(ToleranceFit, CornersGetBrokenTangentsOnlyWhereTheDataHaveThem) {
     other[f] = 0.001 * (f - 100) * (f - 100) + noise(random);
   }
   for (KeySharing sharing : {KeySharing::channel, KeySharing::joint}) {
-    ToleranceOptions options;
-    options.rotation_tolerance = 0.3;
+    ReduceSettings options;
+    options.bounds.rotation = 0.3;
     options.keys = sharing;
     const Clip clip = testing::one_joint_clip(
         {ChannelType::z_rotation, ChannelType::x_rotation, ChannelType::y_rotation},
         {v_shape, smooth, other});
-    Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+    Result<Reduction> fit = reduce(clip, options);
     ASSERT_TRUE(fit.ok());
     expect_within_tolerance(clip, *fit, "corner");
     const auto& corner_keys = fit->keyed.channels[0].keys;
@@ -400,7 +399,7 @@ TEST(ToleranceFit, StillSpansUnderJitterBecomeHoldsWithTheAutomaticTolerance) {
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<double> data = clean;
     for (double& v : data) v += noise(random);
-    Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), ToleranceOptions{});
+    Result<Reduction> fit = reduce(one_channel_clip(data), ReduceSettings{});
     ASSERT_TRUE(fit.ok());
     const auto& keys = fit->keyed.channels[0].keys;
     for (int f = 1; f < 600; ++f) {
@@ -416,9 +415,9 @@ TEST(ToleranceFit, StillSpansUnderJitterBecomeHoldsWithTheAutomaticTolerance) {
 TEST(ToleranceFit, PeaksKeepTheirHeight) {
   std::vector<double> data(300);
   for (int f = 0; f < 300; ++f) data[f] = 50 * std::exp(-0.5 * std::pow((f - 150) / 6.0, 2));
-  ToleranceOptions options;
-  options.rotation_tolerance = 0.5;
-  Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+  ReduceSettings options;
+  options.bounds.rotation = 0.5;
+  Result<Reduction> fit = reduce(one_channel_clip(data), options);
   ASSERT_TRUE(fit.ok());
   double peak = 0;
   for (double t = 140; t <= 160; t += 0.05)
@@ -431,13 +430,13 @@ TEST(ToleranceFit, SameBytesWhateverTheThreadCount) {
   Result<Clip> clip = bvh::read_file(testing::mocap_dir("bvh") / "bandai1_kick_normal_001.bvh");
   ASSERT_TRUE(clip.ok());
   for (KeySharing keys : {KeySharing::channel, KeySharing::joint}) {
-    ToleranceOptions one;
+    ReduceSettings one;
     one.keys = keys;
     one.threads = 1;
-    ToleranceOptions two = one;
+    ReduceSettings two = one;
     two.threads = 2;
-    Result<ToleranceFit> a = reduce_to_tolerance(*clip, one);
-    Result<ToleranceFit> b = reduce_to_tolerance(*clip, two);
+    Result<Reduction> a = reduce(*clip, one);
+    Result<Reduction> b = reduce(*clip, two);
     ASSERT_TRUE(a.ok() && b.ok());
     EXPECT_EQ(keys_json::format(a->keyed), keys_json::format(b->keyed));
   }
@@ -455,28 +454,27 @@ TEST(ToleranceFit, OptionNamesMapToTheirSettings) {
 
 TEST(ToleranceFit, RejectsImpossibleSettings) {
   const Clip clip = one_channel_clip(std::vector<double>(10, 1.0));
-  ToleranceOptions options;
-  options.rotation_tolerance = -1;
-  Result<ToleranceFit> fit = reduce_to_tolerance(clip, options);
+  ReduceSettings options;
+  options.bounds.rotation = -1;
+  Result<Reduction> fit = reduce(clip, options);
   ASSERT_FALSE(fit.ok());
-  EXPECT_EQ(fit.error().message, "the rotation tolerance must be a positive number, got -1");
+  EXPECT_EQ(fit.error().message, "bounds.rotation must be a positive number of degrees, got -1");
   options = {};
-  options.lowpass_hz = 100;  // above Nyquist at 120 fps
-  EXPECT_FALSE(reduce_to_tolerance(clip, options).ok());
+  options.prefilter.lowpass_hz = 100;  // above Nyquist at 120 fps
+  EXPECT_FALSE(reduce(clip, options).ok());
 }
 
 TEST(ToleranceFit, ShortAndConstantClips) {
   for (int frames : {1, 2, 3, 5}) {
     std::vector<double> data(frames);
     for (int f = 0; f < frames; ++f) data[f] = f * f;
-    ToleranceOptions options;
-    options.rotation_tolerance = 1e-9;
-    Result<ToleranceFit> fit = reduce_to_tolerance(one_channel_clip(data), options);
+    ReduceSettings options;
+    options.bounds.rotation = 1e-9;
+    Result<Reduction> fit = reduce(one_channel_clip(data), options);
     ASSERT_TRUE(fit.ok());
     expect_within_tolerance(one_channel_clip(data), *fit, "short");
   }
-  Result<ToleranceFit> flat =
-      reduce_to_tolerance(one_channel_clip(std::vector<double>(500, 3.0)), {});
+  Result<Reduction> flat = reduce(one_channel_clip(std::vector<double>(500, 3.0)), {});
   ASSERT_TRUE(flat.ok());
   EXPECT_EQ(flat->keyed.channels[0].keys.size(), 2u);
 }

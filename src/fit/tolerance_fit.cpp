@@ -1,4 +1,4 @@
-#include "keyfit/fit/tolerance_fit.h"
+#include "fit/tolerance_fit.h"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,6 @@
 #include "keyfit/fit/filters.h"
 #include "keyfit/fit/signal.h"
 #include "keyfit/kinematics.h"
-#include "keyfit/rotation.h"
 #include "parallel.h"
 
 namespace keyfit {
@@ -43,25 +42,6 @@ std::vector<std::vector<int>> key_groups(const Clip& clip, KeySharing sharing) {
     }
   }
   return groups;
-}
-
-Status validate(const ToleranceOptions& options) {
-  for (const auto& [name, value] :
-       {std::pair{"rotation tolerance", options.rotation_tolerance},
-        std::pair{"translation tolerance", options.translation_tolerance},
-        std::pair{"joint tolerance", options.joint_tolerance},
-        std::pair{"low-pass cutoff", options.lowpass_hz}}) {
-    if (value && !(*value > 0 && std::isfinite(*value))) {
-      return Error{fmt::format("the {} must be a positive number, got {}", name, *value)};
-    }
-  }
-  if (options.lowpass_order < 1 || options.lowpass_order > 8) {
-    return Error{fmt::format("the low-pass order must be 1 to 8, got {}", options.lowpass_order)};
-  }
-  if (options.auto_tolerance_jitter && !(*options.auto_tolerance_jitter > 0)) {
-    return Error{"the automatic tolerance factor must be positive"};
-  }
-  return {};
 }
 
 // The reach of each joint: the largest rest-pose distance to any joint below it. A rotation
@@ -120,25 +100,11 @@ std::vector<double> joint_errors(const Clip& a, const Clip& b) {
 
 }  // namespace
 
-std::optional<KeySharing> key_sharing_named(std::string_view name) {
-  if (name == "channel") return KeySharing::channel;
-  if (name == "joint") return KeySharing::joint;
-  if (name == "pose") return KeySharing::pose;
-  return std::nullopt;
-}
-
-std::optional<CurveModel> curve_model_named(std::string_view name) {
-  if (name == "weighted") return CurveModel::weighted;
-  if (name == "hermite") return CurveModel::hermite;
-  return std::nullopt;
-}
-
-Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOptions& options) {
-  if (Status valid = validate(options); !valid) return valid.error();
+Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ReduceSettings& options) {
+  if (Status valid = options.validate(); !valid) return valid.error();
   ToleranceFit result;
   result.target = clip;
   Clip& target = result.target;
-  unwrap_rotations(target);
   const int channels = target.channel_count();
   const int frames = target.frame_count;
   result.channels.resize(channels);
@@ -149,11 +115,12 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   std::vector<double> input_jitter(channels);
   for (int c = 0; c < channels; ++c) {
     std::span<double> values = target.channel(c);
-    if (options.despike) result.channels[c].despiked = despike(values);
+    if (options.prefilter.despike) result.channels[c].despiked = despike(values);
     input_jitter[c] = estimate_jitter(values);
-    if (options.lowpass_hz) {
-      Result<std::vector<double>> filtered = butterworth_lowpass(
-          values, *options.lowpass_hz, 1.0 / target.frame_time, options.lowpass_order);
+    if (options.prefilter.lowpass_hz) {
+      Result<std::vector<double>> filtered =
+          butterworth_lowpass(values, *options.prefilter.lowpass_hz, 1.0 / target.frame_time,
+                              options.prefilter.lowpass_order);
       if (!filtered) return filtered.error();
       std::copy(filtered->begin(), filtered->end(), values.begin());
     }
@@ -165,7 +132,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   // Gaussian noise of deviation s reaches about sqrt(2 ln N) s somewhere in N frames; a
   // tolerance below that would spend keys on the largest noise samples.
   const double automatic =
-      options.auto_tolerance_jitter.value_or(std::sqrt(2 * std::log(std::max(frames, 2))) + 0.5);
+      options.automatic.jitter_factor.value_or(std::sqrt(2 * std::log(std::max(frames, 2))) + 0.5);
   const Kernel slope_kernel = derivative_kernel(gaussian_kernel(2.0));
   std::vector<std::vector<double>> slope_prior(channels);
   for (int c = 0; c < channels; ++c) {
@@ -174,8 +141,9 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
     result.channels[c].jitter = jitter;
     const bool rotation = target.channel_kind(c) == ChannelKind::rotation;
     const std::optional<double>& given =
-        rotation ? options.rotation_tolerance : options.translation_tolerance;
-    const double floor = rotation ? options.auto_rotation_floor : options.auto_translation_floor;
+        rotation ? options.bounds.rotation : options.bounds.translation;
+    const double floor =
+        rotation ? options.automatic.rotation_floor : options.automatic.translation_floor;
     tolerance[c] = given ? *given : std::max(floor, automatic * jitter);
     noisy[c] = !given && automatic * jitter > floor;
     slope_prior[c] = filter(slope_kernel, values);
@@ -184,8 +152,8 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   // tightened below wherever the measured world-space error is still too large.
   const std::vector<double> reach = joint_reach(target.skeleton);
   const double chain = std::sqrt(static_cast<double>(longest_chain(target.skeleton)));
-  if (options.joint_tolerance) {
-    const double budget = *options.joint_tolerance / chain;
+  if (options.bounds.joint) {
+    const double budget = *options.bounds.joint / chain;
     for (int c = 0; c < channels; ++c) {
       const ChannelRef ref = target.channel_ref(c);
       double bound = budget;
@@ -195,8 +163,8 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
         bound = radians * 180.0 / std::numbers::pi;
       }
       const bool given = kind_of(ref.type) == ChannelKind::rotation
-                             ? options.rotation_tolerance.has_value()
-                             : options.translation_tolerance.has_value();
+                             ? options.bounds.rotation.has_value()
+                             : options.bounds.translation.has_value();
       tolerance[c] = given ? std::min(tolerance[c], bound) : bound;
     }
   }
@@ -221,8 +189,8 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   // 0.074-0.076 units and 0.192-0.193 deg RMS against the clean clip, with 7.9%, 7.2% and 6.4%
   // keys; twice the floors keeps 15% of cmu_01_01's samples as keys (the floors kept 18% while
   // keys were still also inserted by Cp against the data).
-  const bool automatic_rotation = !options.rotation_tolerance && !options.joint_tolerance;
-  const bool automatic_translation = !options.translation_tolerance && !options.joint_tolerance;
+  const bool automatic_rotation = !options.bounds.rotation && !options.bounds.joint;
+  const bool automatic_translation = !options.bounds.translation && !options.bounds.joint;
   if (automatic_rotation && automatic_translation) {
     selection.key_penalty = 6.0;
     selection.estimate_band = 0.5;
@@ -231,8 +199,8 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
     std::vector<fit::ChannelTarget> targets;
     for (int c : channels_of_group) {
       const double floor = target.channel_kind(c) == ChannelKind::rotation
-                               ? options.auto_rotation_floor
-                               : options.auto_translation_floor;
+                               ? options.automatic.rotation_floor
+                               : options.automatic.translation_floor;
       targets.push_back({target.channel(c),
                          tolerance[c],
                          result.channels[c].jitter,
@@ -294,7 +262,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
   };
   collect();
 
-  if (options.joint_tolerance) {
+  if (options.bounds.joint) {
     // Tighten the channels above every joint that is still too far off, and refit them.
     std::vector<int> group_of(channels);
     for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -303,11 +271,11 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ToleranceOption
     for (int round = 0; round < 30; ++round) {
       const std::vector<double> errors = joint_errors(target, sample_keyed_clip(keyed));
       result.max_joint_error = *std::max_element(errors.begin(), errors.end());
-      if (result.max_joint_error <= *options.joint_tolerance) break;
+      if (result.max_joint_error <= *options.bounds.joint) break;
       std::vector<unsigned char> refit(groups.size(), 0);
       for (std::size_t j = 0; j < errors.size(); ++j) {
-        if (errors[j] <= *options.joint_tolerance) continue;
-        const double factor = std::clamp(0.9 * *options.joint_tolerance / errors[j], 0.3, 0.9);
+        if (errors[j] <= *options.bounds.joint) continue;
+        const double factor = std::clamp(0.9 * *options.bounds.joint / errors[j], 0.3, 0.9);
         for (int a = target.skeleton.joints[j].parent; a >= 0;
              a = target.skeleton.joints[a].parent) {
           const Joint& joint = target.skeleton.joints[a];

@@ -3,19 +3,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <set>
 
 #include "cli.h"
-#include "keyfit/fit/paper.h"
-#include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/io/file.h"
 #include "keyfit/io/formats.h"
 #include "keyfit/io/keys_json.h"
-#include "keyfit/metrics.h"
-#include "keyfit/rotation.h"
+#include "keyfit/io/summary_json.h"
+#include "keyfit/reduce.h"
 
 namespace keyfit::cli {
 namespace {
@@ -25,9 +22,9 @@ enum class OutputKind { keys_json, clip };
 struct ReduceOptions {
   std::string input;
   std::vector<std::string> outputs;
+  std::string summary;  // --summary FILE.json; empty when not asked
   std::string method = "default";
-  PaperOptions paper;
-  ToleranceOptions tolerance;
+  ReduceSettings settings;
   std::string keys = "channel";
   std::string curve = "weighted";
   bool direct_evaluation = false;
@@ -47,116 +44,123 @@ const CLI::Option* first_given(const std::vector<const CLI::Option*>& given) {
   return nullptr;
 }
 
-Result<OutputKind> output_kind(const std::string& output) {
-  std::string extension = std::filesystem::path(output).extension().string();
+// The lower-case extension of a path, with its dot: ".json".
+std::string extension_of(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".json") return OutputKind::keys_json;
+  return extension;
+}
+
+Result<OutputKind> output_kind(const std::string& output) {
+  if (extension_of(output) == ".json") return OutputKind::keys_json;
   if (clip_format_of(output)) return OutputKind::clip;
   return Error{fmt::format("unknown output format '{}' for {}; expected .json (keys) or .bvh",
                            std::filesystem::path(output).extension().string(), output)};
 }
 
-// What a method produced, in a form the summary and the writers share.
-struct Reduction {
-  KeyedClip keyed;
-  Clip target;                       // what the curves were fitted to and are measured against
-  std::vector<std::string> columns;  // extra per-channel columns
-  std::vector<std::vector<std::string>> cells;  // per channel, one per column
-  std::vector<std::string> notes;               // extra summary lines
-};
-
-Reduction run_paper(const Clip& clip, const ReduceOptions& options) {
-  PaperOptions paper = options.paper;
-  paper.fast = !options.direct_evaluation;
-  PaperClipFit fit = reduce_paper(clip, paper);
-  Reduction reduction{std::move(fit.keyed), clip, {"initial", "iter"}, {}, {}};
-  int initial = 0;
-  for (const PaperChannelFit& channel : fit.channels) {
-    reduction.cells.push_back(
-        {fmt::format("{}", channel.initial_keys), fmt::format("{}", channel.iterations)});
-    initial += channel.initial_keys;
-  }
-  const double samples = static_cast<double>(clip.channel_count()) * clip.frame_count;
-  reduction.notes.push_back(
-      fmt::format("initial keys:  {} ({:.2f}% of samples)", initial, 100.0 * initial / samples));
-  int most = 0;
-  long long iterations = 0;
-  for (const PaperChannelFit& channel : fit.channels) {
-    most = std::max(most, channel.iterations);
-    iterations += channel.iterations;
-  }
-  reduction.notes.push_back(
-      fmt::format("iterations:    {:.1f} per channel on average, {} at most",
-                  fit.channels.empty()
-                      ? 0.0
-                      : static_cast<double>(iterations) / static_cast<double>(fit.channels.size()),
-                  most));
-  return reduction;
-}
-
-Result<Reduction> run_default(const Clip& clip, const ReduceOptions& options) {
-  ToleranceOptions settings = options.tolerance;
-  // The option checks admit only these names.
+// The settings the command line gave; the option checks admit only these names.
+ReduceSettings settings_of(const ReduceOptions& options) {
+  ReduceSettings settings = options.settings;
+  settings.method = method_named(options.method).value_or(Method::tolerance);
   settings.keys = key_sharing_named(options.keys).value_or(KeySharing::channel);
   settings.curve = curve_model_named(options.curve).value_or(CurveModel::weighted);
-  settings.threads = options.paper.threads;
-  Result<ToleranceFit> fit = reduce_to_tolerance(clip, settings);
-  if (!fit) return fit.error();
-  Reduction reduction{
-      std::move(fit->keyed), std::move(fit->target), {"jitter", "tolerance"}, {}, {}};
-  int despiked = 0;
-  for (const ToleranceChannelReport& channel : fit->channels) {
-    reduction.cells.push_back(
-        {fmt::format("{:.4g}", channel.jitter), fmt::format("{:.4g}", channel.tolerance)});
-    despiked += channel.despiked;
-  }
-  if (settings.despike)
-    reduction.notes.push_back(fmt::format("despiked:      {} samples", despiked));
-  if (settings.joint_tolerance) {
-    reduction.notes.push_back(fmt::format("joint error:   max {:.5g} units (tolerance {:g})",
-                                          fit->max_joint_error, *settings.joint_tolerance));
-  }
-  return reduction;
+  settings.paper.fast = !options.direct_evaluation;
+  return settings;
 }
 
-void print_summary(const Reduction& reduction, const ClipError& error, double seconds, bool quiet) {
+// The method's own columns of the channel table.
+std::vector<std::string> method_columns(const Reduction& reduction) {
+  if (reduction.settings.method == Method::paper) return {"initial", "iter"};
+  return {"jitter", "tolerance"};
+}
+
+std::vector<std::string> method_cells(const Reduction& reduction, const ChannelFigures& channel) {
+  if (reduction.settings.method == Method::paper) {
+    return {fmt::format("{}", channel.initial_keys), fmt::format("{}", channel.iterations)};
+  }
+  return {fmt::format("{:.4g}", channel.jitter), fmt::format("{:.4g}", channel.tolerance)};
+}
+
+void print_channel_table(const Reduction& reduction) {
   const Clip& clip = reduction.target;
-  const KeyedClip& keyed = reduction.keyed;
-  const double samples = static_cast<double>(clip.channel_count()) * clip.frame_count;
-  if (!quiet) {
-    std::size_t width = 7;
-    for (int c = 0; c < clip.channel_count(); ++c) {
-      width = std::max(width, clip.channel_label(c).size());
-    }
-    fmt::print("{:<{}}", "channel", width);
-    for (const std::string& column : reduction.columns) fmt::print("  {:>9}", column);
-    fmt::print("  {:>5}  {:>11}  {:>11}\n", "keys", "rms", "max");
-    for (int c = 0; c < clip.channel_count(); ++c) {
-      fmt::print("{:<{}}", clip.channel_label(c), width);
-      for (const std::string& cell : reduction.cells[c]) fmt::print("  {:>9}", cell);
-      fmt::print("  {:>5}  {:>11.5g}  {:>11.5g}\n", keyed.channels[c].keys.size(),
-                 error.channels[c].rms, error.channels[c].max);
-    }
-    fmt::print("\n");
+  std::size_t width = 7;
+  for (int c = 0; c < clip.channel_count(); ++c) {
+    width = std::max(width, clip.channel_label(c).size());
   }
-  const int keys = keyed.key_count();
-  fmt::print("channels:      {} ({} frames, {} samples)\n", clip.channel_count(), clip.frame_count,
-             samples);
-  for (const std::string& note : reduction.notes) {
-    if (note.starts_with("initial")) fmt::print("{}\n", note);
+  fmt::print("{:<{}}", "channel", width);
+  for (const std::string& column : method_columns(reduction)) fmt::print("  {:>9}", column);
+  fmt::print("  {:>5}  {:>11}  {:>11}\n", "keys", "rms", "max");
+  for (int c = 0; c < clip.channel_count(); ++c) {
+    const ChannelFigures& channel = reduction.channels[c];
+    fmt::print("{:<{}}", clip.channel_label(c), width);
+    for (const std::string& cell : method_cells(reduction, channel)) fmt::print("  {:>9}", cell);
+    fmt::print("  {:>5}  {:>11.5g}  {:>11.5g}\n", channel.keys, channel.rms, channel.max);
   }
-  fmt::print("keys:          {} ({:.2f}% of samples)\n", keys, 100.0 * keys / samples);
-  for (const auto& [name, kind, unit] : {std::tuple{"rotation", &error.rotation, "deg"},
-                                         std::tuple{"translation", &error.translation, "units"}}) {
+  fmt::print("\n");
+}
+
+// The printed view of the reduction's figures.
+void print_summary(const Reduction& reduction, bool quiet) {
+  if (!quiet) print_channel_table(reduction);
+  const ReduceSettings& settings = reduction.settings;
+  const double samples = static_cast<double>(reduction.total.samples);
+  fmt::print("channels:      {} ({} frames, {} samples)\n", reduction.total.channels,
+             reduction.target.frame_count, reduction.total.samples);
+  if (settings.method == Method::paper) {
+    fmt::print("initial keys:  {} ({:.2f}% of samples)\n", reduction.initial_keys,
+               100.0 * reduction.initial_keys / samples);
+  }
+  fmt::print("keys:          {} ({:.2f}% of samples)\n", reduction.total.keys,
+             100.0 * reduction.total.keys / samples);
+  for (const auto& [name, kind, unit] :
+       {std::tuple{"rotation", &reduction.rotation, "deg"},
+        std::tuple{"translation", &reduction.translation, "units"}}) {
     if (kind->channels == 0) continue;
     fmt::print("{:<14} rms {:.5g} {}, max {:.5g} {} ({} channels)\n", std::string(name) + ":",
                kind->rms, unit, kind->max, unit, kind->channels);
   }
-  for (const std::string& note : reduction.notes) {
-    if (!note.starts_with("initial")) fmt::print("{}\n", note);
+  if (settings.method == Method::paper) {
+    fmt::print("iterations:    {:.1f} per channel on average, {} at most\n",
+               reduction.mean_iterations, reduction.max_iterations);
+  } else {
+    if (settings.prefilter.despike) fmt::print("despiked:      {} samples\n", reduction.despiked);
+    if (settings.bounds.joint) {
+      fmt::print("joint error:   max {:.5g} units (tolerance {:g})\n", reduction.max_joint_error,
+                 *settings.bounds.joint);
+    }
   }
-  fmt::print("time:          {:.3f} s\n", seconds);
+  fmt::print("time:          {:.3f} s\n", reduction.seconds);
+}
+
+// A usage error when an output would overwrite the input or is named twice; empty if none.
+std::string refuse_outputs(const std::string& input, const std::vector<std::string>& outputs) {
+  std::set<std::string> seen;
+  for (const std::string& output : outputs) {
+    if (std::string refusal = output_overwrites_input(input, output); !refusal.empty()) {
+      return refusal;
+    }
+    // absolute() first: weakly_canonical leaves "k.json" relative but makes "./k.json" absolute.
+    const std::filesystem::path where =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(output));
+    if (!seen.insert(where.string()).second) return fmt::format("output {} is given twice", output);
+  }
+  return {};
+}
+
+// Whether `output` can be created: its folder exists and it is not a folder itself.
+Status can_create(const std::string& output) {
+  const std::filesystem::path path(output);
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    return Error{
+        fmt::format("{}: cannot create output: folder {} does not exist", output, folder.string())};
+  }
+  if (std::filesystem::is_directory(path, ec)) {
+    return Error{fmt::format("{}: cannot create output: is a folder", output)};
+  }
+  return {};
 }
 
 int run_reduce(ReduceOptions options) {
@@ -172,78 +176,61 @@ int run_reduce(ReduceOptions options) {
   if (options.lowpass_order->count() > 0 && options.lowpass->count() == 0) {
     return report_usage_error("--lowpass-order needs --lowpass HZ", "reduce");
   }
+  if (!options.summary.empty() && extension_of(options.summary) != ".json") {
+    return report_usage_error(
+        fmt::format("--summary writes JSON: expected a .json file, got {}", options.summary),
+        "reduce");
+  }
   std::vector<OutputKind> kinds;
-  std::set<std::string> seen;
   for (const std::string& output : options.outputs) {
     Result<OutputKind> kind = output_kind(output);
     if (!kind) return report_usage_error(kind.error().message, "reduce");
-    if (std::string refusal = output_overwrites_input(options.input, output); !refusal.empty()) {
-      return report_usage_error(refusal, "reduce");
-    }
-    // absolute() first: weakly_canonical leaves "k.json" relative but makes "./k.json" absolute.
-    const std::filesystem::path where =
-        std::filesystem::weakly_canonical(std::filesystem::absolute(output));
-    if (!seen.insert(where.string()).second) {
-      return report_usage_error(fmt::format("output {} is given twice", output), "reduce");
-    }
     kinds.push_back(*kind);
+  }
+  std::vector<std::string> written_files = options.outputs;
+  if (!options.summary.empty()) written_files.push_back(options.summary);
+  if (std::string refusal = refuse_outputs(options.input, written_files); !refusal.empty()) {
+    return report_usage_error(refusal, "reduce");
   }
   if (std::string unknown = unknown_clip_format(options.input, "input"); !unknown.empty()) {
     return report_usage_error(unknown, "reduce");
   }
   Result<Clip> read = read_clip(options.input);
   if (!read) return report_failure(read.error());
-  Clip clip = std::move(read.value());
-  unwrap_rotations(clip);  // fitting always sees continuous angles
-
   // Outputs that cannot be placed fail the run now, before the fit, and before any is written.
-  for (const std::string& output : options.outputs) {
-    const std::filesystem::path path(output);
-    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
-    std::error_code ec;
-    if (!std::filesystem::is_directory(folder, ec)) {
-      return report_failure(Error{fmt::format("{}: cannot create output: folder {} does not exist",
-                                              output, folder.string())});
-    }
-    if (std::filesystem::is_directory(path, ec)) {
-      return report_failure(Error{fmt::format("{}: cannot create output: is a folder", output)});
-    }
+  for (const std::string& output : written_files) {
+    if (Status placed = can_create(output); !placed) return report_failure(placed.error());
   }
 
-  const auto start = std::chrono::steady_clock::now();
-  Reduction reduction;
-  if (options.method == "paper") {
-    reduction = run_paper(clip, options);
-  } else {
-    Result<Reduction> done = run_default(clip, options);
-    if (!done)
-      return report_failure(Error{fmt::format("{}: {}", options.input, done.error().message)});
-    reduction = std::move(done.value());
+  Result<Reduction> done = reduce(*read, settings_of(options));
+  if (!done) {
+    return report_failure(Error{fmt::format("{}: {}", options.input, done.error().message)});
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Reduction& reduction = *done;
   reduction.keyed.source = std::filesystem::path(options.input).filename().string();
+  print_summary(reduction, options.quiet);
 
   const Clip fitted = sample_keyed_clip(reduction.keyed);
-  const ClipError error = clip_error(reduction.target, fitted);
-  print_summary(reduction, error, seconds, options.quiet);
-  const KeyedClip& keyed = reduction.keyed;
-
-  for (std::size_t i = 0; i < options.outputs.size(); ++i) {
-    const std::string& output = options.outputs[i];
-    const Status written = kinds[i] == OutputKind::keys_json
-                               ? write_file_atomically(output, keys_json::format(keyed))
-                               : write_clip(fitted, output);
+  for (std::size_t i = 0; i < written_files.size(); ++i) {
+    const std::string& output = written_files[i];
+    Status written;
+    if (i == options.outputs.size()) {
+      written = write_file_atomically(output, summary_json::format(reduction, options.input));
+    } else if (kinds[i] == OutputKind::keys_json) {
+      written = write_file_atomically(output, keys_json::format(reduction.keyed));
+    } else {
+      written = write_clip(fitted, output);
+    }
     if (!written) {
       // A failed run leaves no outputs: remove the ones this run already wrote.
-      for (std::size_t done = 0; done < i; ++done) {
+      for (std::size_t earlier = 0; earlier < i; ++earlier) {
         std::error_code ec;
-        std::filesystem::remove(options.outputs[done], ec);
+        std::filesystem::remove(written_files[earlier], ec);
       }
       return report_failure(written.error());
     }
   }
-  for (const std::string& output : options.outputs) fmt::print("wrote {}\n", output);
+  for (const std::string& output : written_files) fmt::print("wrote {}\n", output);
   return kExitSuccess;
 }
 
@@ -266,7 +253,7 @@ Command add_reduce_command(CLI::App& app) {
                    "(Önder et al. 2006)")
       ->capture_default_str()
       ->check(CLI::IsMember({"default", "paper"}));
-  ToleranceOptions& tolerance = options->tolerance;
+  ReduceSettings& settings = options->settings;
   auto* fitting = command->add_option_group("default method");
   // CLI::PositiveNumber's message prints the largest double in full; this one says it plainly
   // and also refuses nan and inf, which the library would refuse later with exit 1.
@@ -280,17 +267,19 @@ Command add_reduce_command(CLI::App& app) {
       },
       "POSITIVE");
   fitting
-      ->add_option("--rotation-tolerance", tolerance.rotation_tolerance,
+      ->add_option("--rotation-tolerance", settings.bounds.rotation,
                    "Largest difference allowed at every frame on rotation channels, in degrees "
-                   "[automatic: about 4.5 x the channel's jitter, at least 0.05]")
+                   "[automatic: sqrt(2 ln N) + 0.5 times the channel's jitter for N frames (4.3 at "
+                   "1200), at least 0.05]")
       ->check(positive);
   fitting
-      ->add_option("--translation-tolerance", tolerance.translation_tolerance,
+      ->add_option("--translation-tolerance", settings.bounds.translation,
                    "Largest difference allowed at every frame on translation channels, in "
-                   "length units [automatic: about 4.5 x the channel's jitter, at least 0.01]")
+                   "length units [automatic: sqrt(2 ln N) + 0.5 times the channel's jitter for N "
+                   "frames, at least 0.01]")
       ->check(positive);
   fitting
-      ->add_option("--joint-tolerance", tolerance.joint_tolerance,
+      ->add_option("--joint-tolerance", settings.bounds.joint,
                    "Largest world-space distance allowed between every joint's position from "
                    "the curves and from the data, in length units")
       ->check(positive);
@@ -306,18 +295,18 @@ Command add_reduce_command(CLI::App& app) {
   options->lowpass =
       fitting
           ->add_option(
-              "--lowpass", tolerance.lowpass_hz,
+              "--lowpass", settings.prefilter.lowpass_hz,
               "Zero-phase Butterworth low-pass before fitting, cutoff in Hz; tolerances are "
               "then measured against the filtered data")
           ->check(positive);
-  options->lowpass_order =
-      fitting
-          ->add_option("--lowpass-order", tolerance.lowpass_order, "Order of the low-pass filter")
-          ->capture_default_str()
-          ->check(CLI::Range(1, 8));
-  fitting->add_flag("--despike", tolerance.despike,
+  options->lowpass_order = fitting
+                               ->add_option("--lowpass-order", settings.prefilter.lowpass_order,
+                                            "Order of the low-pass filter")
+                               ->capture_default_str()
+                               ->check(CLI::Range(1, 8));
+  fitting->add_flag("--despike", settings.prefilter.despike,
                     "Replace single-frame outliers (marker swaps) before fitting");
-  PaperOptions& paper = options->paper;
+  PaperOptions& paper = settings.paper;
   auto* group = command->add_option_group("paper method (Önder et al. 2006)");
   group
       ->add_option_function<std::string>(
@@ -383,9 +372,14 @@ Command add_reduce_command(CLI::App& app) {
       ->check(CLI::Range(1e-12, 1.0));
   group->add_flag("--direct-evaluation", options->direct_evaluation,
                   "Evaluate all 6561 candidates of a segment one by one (slow; same result)");
-  command->add_option("--threads", paper.threads, "Channels fitted at once; 0 = one per core")
+  command->add_option("--threads", settings.threads, "Channels fitted at once; 0 = one per core")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024));
+  command
+      ->add_option("--summary", options->summary,
+                   "Also write the run's figures (per channel, per kind, per joint) as a JSON "
+                   "summary (docs/summary-format.md)")
+      ->type_name("FILE.json");
   command->add_flag("-q,--quiet", options->quiet, "Print the summary without the channel table");
   for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);
   for (const CLI::Option* option : group->get_options()) options->paper_only.push_back(option);

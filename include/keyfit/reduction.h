@@ -1,0 +1,69 @@
+// What a reduction produced: the keys and typed figures about them. The program's table, the
+// summary file (io/summary_json.h) and, later, the HTML report and batch tables are all views
+// of this one struct; none of them measures anything itself.
+//
+// Units: rotations in degrees (errors taken modulo 360), translations and world positions in
+// the file's length units. Errors are against `target`, what the curves were fitted to.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "keyfit/clip.h"
+#include "keyfit/keyed_clip.h"
+#include "keyfit/settings.h"
+
+namespace keyfit {
+
+struct ChannelFigures {
+  int joint = 0;  // index into the skeleton's joints
+  ChannelType type = ChannelType::x_position;
+  ChannelKind kind = ChannelKind::translation;
+  double jitter = 0.0;     // estimated noise deviation of the input, in the channel's unit
+  double tolerance = 0.0;  // the bound used (default method); 0 for the paper's, which has none
+  int keys = 0;
+  double rms = 0.0;      // root mean square error over every frame
+  double max = 0.0;      // largest error at any frame
+  int max_frame = 0;     // a frame where `max` occurs
+  int despiked = 0;      // samples replaced as spikes (Prefilter::despike)
+  int initial_keys = 0;  // the paper's method: keys of its initial estimate
+  int iterations = 0;    // the paper's method: search iterations
+};
+
+// One channel kind, or all channels.
+struct KindFigures {
+  int channels = 0;
+  int keys = 0;
+  long long samples = 0;  // channels x frames
+  double rms = 0.0;       // over every channel and frame of the kind
+  double max = 0.0;
+};
+
+// World-space position error of one joint (end sites included), in length units.
+struct JointFigures {
+  int joint = 0;
+  double rms = 0.0;
+  double max = 0.0;
+  int max_frame = 0;
+};
+
+struct Reduction {
+  KeyedClip keyed;
+  Clip target;  // what the curves were fitted to: unwrapped, despiked and filtered as asked
+  ReduceSettings settings;
+  std::vector<ChannelFigures> channels;  // in the clip's channel order
+  KindFigures rotation;
+  KindFigures translation;
+  KindFigures total;
+  std::vector<JointFigures> joints;  // per skeleton joint; empty for a clip without joints
+  double max_joint_error = 0.0;      // the largest of joints[].max
+  // The paper's method.
+  int initial_keys = 0;
+  double mean_iterations = 0.0;
+  int max_iterations = 0;
+  // The default method with Prefilter::despike.
+  int despiked = 0;
+  double seconds = 0.0;  // wall time of the fit, without reading and measuring
+};
+
+}  // namespace keyfit

@@ -1,0 +1,101 @@
+// What a reduction is asked to do: one ReduceSettings for both methods, built from small
+// nested structs. Every field gives its default, unit and range; every struct's validate()
+// names the field that is out of range ("bounds.rotation must be ..."), so a caller (the
+// program, a script, a pipeline) gets the same checks the library relies on.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "keyfit/fit/paper.h"
+#include "keyfit/result.h"
+
+namespace keyfit {
+
+enum class Method {
+  tolerance,  // the default method: the fewest keys within a tolerance at every frame
+  paper,      // Önder et al. 2006, as the paper gives it (fit/paper.h); no error bound
+};
+
+// Which channels share key times.
+enum class KeySharing {
+  channel,  // every channel its own keys
+  joint,    // the channels of a joint share key times
+  pose,     // all channels share key times (pose-to-pose keys, as animators block)
+};
+
+enum class CurveModel {
+  weighted,  // free time handles (Maya weighted tangents, Blender handles, the paper)
+  hermite,   // time handles at a third of the key interval (glTF, Unity, Unreal)
+};
+
+// The names the program's options and the summary use: "default", "paper"; "channel",
+// "joint", "pose"; "weighted", "hermite". The *_named functions are unset for other names.
+std::string_view method_name(Method method);
+std::string_view key_sharing_name(KeySharing sharing);
+std::string_view curve_model_name(CurveModel curve);
+std::optional<Method> method_named(std::string_view name);
+std::optional<KeySharing> key_sharing_named(std::string_view name);
+std::optional<CurveModel> curve_model_named(std::string_view name);
+
+// Error bounds of the default method, held at every original frame.
+struct Bounds {
+  // Rotation channels, in degrees, > 0. Unset (default): automatic, from each channel's jitter.
+  std::optional<double> rotation;
+  // Translation channels, in the file's length units, > 0. Unset (default): automatic.
+  std::optional<double> translation;
+  // World-space distance between every joint's (and end site's) position from the curves and
+  // from the data, in length units, > 0. Unset (default): not used.
+  std::optional<double> joint;
+
+  Status validate() const;
+};
+
+// The automatic tolerance, used for a channel kind whose bound is unset.
+struct AutomaticTolerance {
+  // A channel's tolerance is this many times its estimated jitter deviation, > 0. Unset
+  // (default): sqrt(2 ln N) + 0.5 for N frames (4.3 at 1200 frames), just above the largest
+  // excursion Gaussian noise reaches in N frames, so no key is spent on a noise sample.
+  std::optional<double> jitter_factor;
+  // Lower bounds of the automatic tolerance, for clean data whose jitter is below the file's
+  // number precision; twice them is the narrowest band in which the curve follows the
+  // smoothed estimate. Degrees, > 0, default 0.05; length units, > 0, default 0.01.
+  double rotation_floor = 0.05;
+  double translation_floor = 0.01;
+
+  Status validate() const;
+};
+
+// Filtering before the default method fits; tolerances are then measured against the
+// filtered data.
+struct Prefilter {
+  // Cutoff of a zero-phase Butterworth low-pass, in Hz, > 0 and below half the frame rate.
+  // Unset (default): none.
+  std::optional<double> lowpass_hz;
+  int lowpass_order = 4;  // Butterworth order of the low-pass, 1 to 8. Default 4.
+  bool despike = false;   // Replace single-frame outliers (marker swaps). Default false.
+
+  Status validate() const;
+};
+
+// The paper's search (fit/paper.h); checked in the ranges the program accepts.
+Status validate_paper_options(const PaperOptions& options);
+
+struct ReduceSettings {
+  Method method = Method::tolerance;  // Default: the default method.
+  // The default method's settings.
+  Bounds bounds;
+  KeySharing keys = KeySharing::channel;    // Default channel.
+  CurveModel curve = CurveModel::weighted;  // Default weighted.
+  Prefilter prefilter;
+  AutomaticTolerance automatic;
+  // The paper's method's settings; its `threads` is ignored (the one below serves both).
+  PaperOptions paper;
+  // Channels (or joints, or the pose) fitted at once, 0 to 1024; 0 (default) = one per
+  // hardware thread. The result does not depend on it.
+  int threads = 0;
+
+  Status validate() const;
+};
+
+}  // namespace keyfit

@@ -1,0 +1,127 @@
+#include "keyfit/io/summary_json.h"
+
+#include <nlohmann/json.hpp>
+#include <optional>
+
+namespace keyfit::summary_json {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json optional_number(const std::optional<double>& value) {
+  return value ? Json(*value) : Json(nullptr);
+}
+
+Json paper_settings(const PaperOptions& paper) {
+  return {{"smoothing_frames", optional_number(paper.initial.smoothing_frames)},
+          {"hysteresis", paper.initial.hysteresis},
+          {"jump_ratio", paper.initial.jump_ratio},
+          {"frame_step", paper.frame_step},
+          {"value_step", paper.value_step},
+          {"tangent_frame_step", paper.tangent_frame_step},
+          {"tangent_value_step", paper.tangent_value_step},
+          {"accuracy", paper.accuracy},
+          {"max_iterations", paper.max_iterations},
+          {"refine_below", paper.refine_below},
+          {"subdivision_tolerance", paper.subdivision_tolerance},
+          {"fast", paper.fast}};
+}
+
+// The settings of the method that ran.
+Json settings_json(const ReduceSettings& settings) {
+  if (settings.method == Method::paper) {
+    return {{"threads", settings.threads}, {"paper", paper_settings(settings.paper)}};
+  }
+  return {{"rotation_tolerance", optional_number(settings.bounds.rotation)},
+          {"translation_tolerance", optional_number(settings.bounds.translation)},
+          {"joint_tolerance", optional_number(settings.bounds.joint)},
+          {"keys", key_sharing_name(settings.keys)},
+          {"curve", curve_model_name(settings.curve)},
+          {"lowpass_hz", optional_number(settings.prefilter.lowpass_hz)},
+          {"lowpass_order", settings.prefilter.lowpass_order},
+          {"despike", settings.prefilter.despike},
+          {"auto_tolerance_jitter", optional_number(settings.automatic.jitter_factor)},
+          {"auto_rotation_floor", settings.automatic.rotation_floor},
+          {"auto_translation_floor", settings.automatic.translation_floor},
+          {"threads", settings.threads}};
+}
+
+Json channel_json(const Reduction& reduction, const ChannelFigures& channel) {
+  const bool paper = reduction.settings.method == Method::paper;
+  Json json = {{"joint", reduction.target.skeleton.joints[channel.joint].name},
+               {"channel", channel_name(channel.type)},
+               {"kind", kind_name(channel.kind)},
+               {"jitter", channel.jitter},
+               {"tolerance", paper ? Json(nullptr) : Json(channel.tolerance)},
+               {"keys", channel.keys},
+               {"rms", channel.rms},
+               {"max", channel.max},
+               {"max_frame", channel.max_frame}};
+  if (paper) {
+    json["initial_keys"] = channel.initial_keys;
+    json["iterations"] = channel.iterations;
+  }
+  if (reduction.settings.prefilter.despike && !paper) json["despiked"] = channel.despiked;
+  return json;
+}
+
+// End sites have no name in BVH: they are called after their joint, as "<joint>_End".
+std::string joint_label(const Skeleton& skeleton, int j) {
+  const Joint& joint = skeleton.joints[j];
+  if (!joint.name.empty() || joint.parent < 0) return joint.name;
+  return skeleton.joints[joint.parent].name + "_End";
+}
+
+Json kind_json(const KindFigures& kind) {
+  return {{"channels", kind.channels},
+          {"keys", kind.keys},
+          {"samples", kind.samples},
+          {"rms", kind.rms},
+          {"max", kind.max}};
+}
+
+Json method_figures(const Reduction& reduction) {
+  if (reduction.settings.method == Method::paper) {
+    return {{"initial_keys", reduction.initial_keys},
+            {"iterations_mean", reduction.mean_iterations},
+            {"iterations_max", reduction.max_iterations}};
+  }
+  return {{"max_joint_error", reduction.max_joint_error}, {"despiked", reduction.despiked}};
+}
+
+}  // namespace
+
+std::string format(const Reduction& reduction, std::string_view input) {
+  Json channels = Json::array();
+  for (const ChannelFigures& channel : reduction.channels) {
+    channels.push_back(channel_json(reduction, channel));
+  }
+  Json joints = Json::array();
+  for (const JointFigures& joint : reduction.joints) {
+    const Skeleton& skeleton = reduction.target.skeleton;
+    joints.push_back({{"joint", joint_label(skeleton, joint.joint)},
+                      {"end_site", skeleton.joints[joint.joint].end_site},
+                      {"rms", joint.rms},
+                      {"max", joint.max},
+                      {"max_frame", joint.max_frame}});
+  }
+  const Json totals = {{"keys", reduction.total.keys},
+                       {"samples", reduction.total.samples},
+                       {"rotation", kind_json(reduction.rotation)},
+                       {"translation", kind_json(reduction.translation)}};
+  const Json document = {{"format", "keyfit.summary"},
+                         {"version", 1},
+                         {"input", std::string(input)},
+                         {"method", method_name(reduction.settings.method)},
+                         {"settings", settings_json(reduction.settings)},
+                         {"frames", reduction.target.frame_count},
+                         {"frame_time", reduction.target.frame_time},
+                         {"channels", std::move(channels)},
+                         {"totals", totals},
+                         {"joints", std::move(joints)},
+                         {"method_figures", method_figures(reduction)},
+                         {"seconds", reduction.seconds}};
+  return document.dump(1) + "\n";
+}
+
+}  // namespace keyfit::summary_json
