@@ -14,6 +14,9 @@ option(KEYFIT_BUILD_TESTS "Build the tests" ON)
 option(KEYFIT_BUILD_BENCHMARKS "Build the benchmarks" ON)
 set(KEYFIT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 # Every dependency is a Debian package; nothing is downloaded.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -43,10 +46,17 @@ endif()
 # The library: everything but the command-line driver.
 file(GLOB_RECURSE KEYFIT_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(keyfit_core STATIC ${KEYFIT_SOURCES})
-target_include_directories(keyfit_core PUBLIC include PRIVATE src)
+add_library(keyfit::keyfit ALIAS keyfit_core)
+target_include_directories(keyfit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                       PRIVATE src)
+# nlohmann_json is header-only and used only inside: an installed keyfit does not need it.
 target_link_libraries(keyfit_core PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
-                                  PRIVATE nlohmann_json::nlohmann_json keyfit_warnings)
+                                  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                                          $<BUILD_INTERFACE:keyfit_warnings>)
 target_compile_definitions(keyfit_core PUBLIC KEYFIT_VERSION="${PROJECT_VERSION}")
+target_compile_features(keyfit_core PUBLIC cxx_std_20)
+set_target_properties(keyfit_core PROPERTIES EXPORT_NAME keyfit OUTPUT_NAME keyfit)
 
 # The program, at build/keyfit.
 file(GLOB KEYFIT_TOOL_SOURCES CONFIGURE_DEPENDS tools/keyfit/*.cpp)
@@ -54,6 +64,24 @@ add_executable(keyfit ${KEYFIT_TOOL_SOURCES})
 target_link_libraries(keyfit PRIVATE keyfit_core CLI11::CLI11 nlohmann_json::nlohmann_json
                                      keyfit_warnings)
 set_target_properties(keyfit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The package: `cmake --install build --prefix P` installs the library, its headers, the
+# program and keyfitConfig.cmake, so that find_package(keyfit) gives keyfit::keyfit
+# (examples/ is a project that uses it; docs/library.md).
+install(TARGETS keyfit_core EXPORT keyfitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS keyfit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/keyfit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT keyfitTargets NAMESPACE keyfit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keyfit)
+configure_package_config_file(cmake/keyfitConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/keyfitConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keyfit
+                              PATH_VARS CMAKE_INSTALL_BINDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/keyfitConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/keyfitConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/keyfitConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/keyfit)
+install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # ../shared/mocap holds real captures used by tests and benchmarks; it is never copied here.
 set(KEYFIT_MOCAP_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/mocap" CACHE PATH

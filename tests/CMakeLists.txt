@@ -13,3 +13,12 @@ target_compile_definitions(keyfit_tests PRIVATE
   KEYFIT_PROGRAM="$<TARGET_FILE:keyfit>")
 add_dependencies(keyfit_tests keyfit)
 gtest_discover_tests(keyfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The installed package and a project that uses it (examples/); not under sanitizers, whose
+# runtime the consumer would not link.
+if(NOT KEYFIT_SANITIZE)
+  add_test(NAME Package.ConsumerBuildsAgainstInstalledKeyfit
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${KEYFIT_MOCAP_DIR})
+  set_tests_properties(Package.ConsumerBuildsAgainstInstalledKeyfit PROPERTIES TIMEOUT 900)
+endif()
