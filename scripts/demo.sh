@@ -15,7 +15,8 @@ echo "== keyfit info (first lines)"
 ./build/keyfit info "$out/walk.bvh" | head -n 9
 echo
 echo "== keyfit reduce, default method: an automatic tolerance from each channel's jitter"
-./build/keyfit reduce "$out/walk.bvh" -o "$out/walk.keys.json" -o "$out/walk.reduced.bvh" --quiet
+./build/keyfit reduce "$out/walk.bvh" -o "$out/walk.keys.json" -o "$out/walk.reduced.bvh" \
+  --summary "$out/walk.summary.json" --quiet
 echo
 echo "== keyfit reduce, default method within 0.5 degrees and 0.5 units"
 ./build/keyfit reduce "$out/walk.bvh" -o "$out/walk.tol05.keys.json" \
@@ -27,7 +28,8 @@ echo "== keyfit reduce --method paper (Önder et al. 2006)"
 echo
 echo "Results are in $(pwd)/$out/:"
 echo "  walk.bvh                 the generated sample (input)"
-echo "  walk.keys.json           keys of the default method (keyfit.keys format, see README)"
+echo "  walk.keys.json           keys of the default method (docs/key-file-format.md)"
+echo "  walk.summary.json        that run's figures per channel, kind and joint (docs/summary-format.md)"
 echo "  walk.reduced.bvh         those keys evaluated at every original frame"
 echo "  walk.tol05.keys.json     keys within 0.5 degrees / 0.5 units"
 echo "  walk.paper.keys.json     keys of the paper's method, and walk.paper.bvh its curves"
