@@ -55,7 +55,11 @@ for f in "$dir"/*.bvh; do
     runs=$((runs + 1))
     for what in json bvh summary; do
       if ! cmp -s "$out/ref.$what" "$out/new.$what"; then
-        echo "DIFFERS: $name $label .$what"
+        detail=""
+        if [ "$what" = json ] && [ -s "$out/ref.json" ] && [ -s "$out/new.json" ]; then
+          detail=": $(python3 "$(dirname "$0")/compare_keys.py" "$out/ref.json" "$out/new.json")"
+        fi
+        echo "DIFFERS: $name $label .$what$detail"
         differ=$((differ + 1))
       fi
     done

@@ -9,8 +9,10 @@ void unwrap_angles(std::span<double> degrees) {
   for (std::size_t i = 1; i < degrees.size(); ++i) {
     const double previous = degrees[i - 1];  // already unwrapped
     const double current = degrees[i] + shift;
-    // Turns that bring current within 180 degrees of previous.
-    const double turns = std::round((previous - current) / 360.0);
+    // Turns that bring current within 180 degrees of previous. A step of exactly 180 degrees
+    // goes up (half rounds towards +infinity): then a second unwrap changes nothing, where
+    // rounding half away from zero would flip every such step back down.
+    const double turns = std::floor((previous - current) / 360.0 + 0.5);
     shift += turns * 360.0;
     degrees[i] += shift;
   }

@@ -32,6 +32,18 @@ TEST(Rotation, UnwrapRemovesTurnJumps) {
   EXPECT_EQ(unwrapped({0, 179, 0, -179}), (std::vector<double>{0, 179, 0, -179}));
 }
 
+// A flip by exactly half a turn (Kinect writes 0, -180, 180, -180) is unwrapped upwards, and
+// unwrapping the result again changes nothing: reduce() may be given unwrapped clips.
+TEST(Rotation, UnwrapOfHalfTurnStepsIsIdempotent) {
+  const std::vector<double> flips = {0, -180, 180, -180, 0, 180};
+  const std::vector<double> once = unwrapped(flips);
+  EXPECT_EQ(once, (std::vector<double>{0, 180, 180, 180, 360, 540}));
+  EXPECT_EQ(unwrapped(once), once);
+  EXPECT_EQ(unwrapped({360, -180}), (std::vector<double>{360, 540}));
+  EXPECT_EQ(unwrapped({360, 540}), (std::vector<double>{360, 540}));
+  EXPECT_EQ(unwrapped({360, 180}), (std::vector<double>{360, 540}));
+}
+
 TEST(Rotation, UnwrapKeepsTheFirstSampleAndShortInputs) {
   EXPECT_EQ(unwrapped({}), std::vector<double>{});
   EXPECT_EQ(unwrapped({725}), std::vector<double>{725});

@@ -9,7 +9,8 @@
 namespace keyfit {
 
 // Adds whole turns to samples so that no two consecutive frames differ by more than 180
-// degrees. Every sample keeps its angle modulo 360, so every pose is unchanged.
+// degrees. Every sample keeps its angle modulo 360, so every pose is unchanged. A step of
+// exactly 180 degrees is unwrapped upwards, so unwrapping twice gives what unwrapping once does.
 void unwrap_angles(std::span<double> degrees);
 void unwrap_rotations(Clip& clip);
 
