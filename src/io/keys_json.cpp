@@ -10,10 +10,8 @@ using Json = nlohmann::ordered_json;
 
 std::string format(const KeyedClip& keyed) {
   Json channels = Json::array();
-  Clip layout;  // channel labels come from the skeleton
-  layout.skeleton = keyed.skeleton;
   for (std::size_t c = 0; c < keyed.channels.size(); ++c) {
-    const ChannelRef ref = layout.channel_ref(static_cast<int>(c));
+    const ChannelRef ref = keyed.skeleton.channel_ref(static_cast<int>(c));
     Json keys = Json::array();
     for (const Key& key : keyed.channels[c].keys) {
       keys.push_back({{"frame", key.frame},
@@ -54,11 +52,9 @@ Result<KeyedClip> read_document(const Json& document, const Skeleton& skeleton) 
   if (!channels.is_array() || static_cast<int>(channels.size()) != skeleton.channel_count()) {
     return Error{fmt::format("expected {} channels", skeleton.channel_count())};
   }
-  Clip layout;
-  layout.skeleton = skeleton;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const Json& channel = channels[c];
-    const ChannelRef ref = layout.channel_ref(static_cast<int>(c));
+    const ChannelRef ref = skeleton.channel_ref(static_cast<int>(c));
     const std::string expected_joint = skeleton.joints[ref.joint].name;
     if (channel.value("joint", "") != expected_joint ||
         channel.value("channel", "") != channel_name(ref.type)) {
