@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "builtin_formats.h"
 #include "keyfit/io/file.h"
 
 namespace keyfit::bvh {
@@ -793,6 +794,22 @@ std::string format(const Clip& clip) {
     out += '\n';
   }
   return out;
+}
+
+}  // namespace keyfit::bvh
+
+namespace keyfit::bvh {
+
+FormatDescriptor descriptor() {
+  FormatDescriptor bvh;
+  bvh.name = "BVH";
+  bvh.extensions = {".bvh"};
+  bvh.reads.clip = true;
+  bvh.writes.dense = true;
+  bvh.rotation_forms = {RotationForm::euler_degrees};
+  bvh.read_clip = [](const std::filesystem::path& path) { return read_file(path); };
+  bvh.write_clip = [](const Clip& clip) -> Result<std::string> { return format(clip); };
+  return bvh;
 }
 
 }  // namespace keyfit::bvh

@@ -2,53 +2,102 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cctype>
-
-#include "keyfit/io/bvh.h"
 #include "keyfit/io/file.h"
 
 namespace keyfit {
+namespace {
 
-std::string_view format_name(ClipFormat format) {
-  switch (format) {
-    case ClipFormat::bvh:
-      return "BVH";
-  }
-  return "?";
+Error unknown_format(const std::filesystem::path& path, std::string_view role,
+                     std::string_view expected) {
+  return Error{fmt::format("{}: unknown {} format '{}'; expected {}", path.string(), role,
+                           path.extension().string(), expected)};
 }
 
-std::optional<ClipFormat> clip_format_of(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".bvh") return ClipFormat::bvh;
-  return std::nullopt;
+Error not_written(const std::filesystem::path& path, const Error& why) {
+  return Error{fmt::format("{}: not written: {}", path.string(), why.message)};
 }
 
-std::vector<std::string> clip_extensions() {
-  return {".bvh"};
+Status write_bytes(const std::filesystem::path& path, const Result<std::string>& bytes) {
+  if (!bytes) return not_written(path, bytes.error());
+  return write_file_atomically(path, *bytes);
 }
 
-Result<Clip> read_clip(const std::filesystem::path& path) {
-  const auto format = clip_format_of(path);
+Status write_clip_as(const FormatDescriptor& format, const Clip& clip,
+                     const std::filesystem::path& path) {
+  if (Status valid = validate_clip(clip); !valid) return not_written(path, valid.error());
+  return write_bytes(path, format.write_clip(clip));
+}
+
+Status write_keys_as(const FormatDescriptor& format, const KeyedClip& keyed,
+                     const std::filesystem::path& path) {
+  if (Status valid = validate_keyed_clip(keyed); !valid) return not_written(path, valid.error());
+  return write_bytes(path, format.write_keys(keyed));
+}
+
+}  // namespace
+
+Result<Clip> read_clip(const std::filesystem::path& path, const FormatRegistry& registry) {
+  const FormatDescriptor* format = registry.clip_reader(path);
   if (!format) {
-    return Error{fmt::format("{}: unknown input format '{}'; expected a .bvh file", path.string(),
-                             path.extension().string())};
+    return unknown_format(path, "input",
+                          fmt::format("a {} file", registry.clip_reader_extensions()));
   }
-  return bvh::read_file(path);
+  Result<Clip> clip = format->read_clip(path);
+  if (!clip) return clip;
+  // Readers check their files; this keeps a reader's own mistake from reaching the fitter.
+  if (Status valid = validate_clip(*clip); !valid) {
+    return Error{fmt::format("{}: {}", path.string(), valid.error().message)};
+  }
+  return clip;
 }
 
-Status write_clip(const Clip& clip, const std::filesystem::path& path) {
-  const auto format = clip_format_of(path);
+Result<Skeleton> read_skeleton(const std::filesystem::path& path, const FormatRegistry& registry) {
+  const FormatDescriptor* format = registry.skeleton_reader(path);
   if (!format) {
-    return Error{fmt::format("{}: unknown output format '{}'; expected .bvh", path.string(),
-                             path.extension().string())};
+    const std::string known = registry.skeleton_reader_extensions();
+    return unknown_format(path, "skeleton",
+                          known.empty() ? "a format that reads skeletons alone; none is known"
+                                        : fmt::format("a {} file", known));
   }
-  if (Status valid = validate_clip(clip); !valid) {
-    return Error{fmt::format("{}: not written: {}", path.string(), valid.error().message)};
+  Result<Skeleton> skeleton = format->read_skeleton(path);
+  if (!skeleton) return skeleton;
+  if (Status valid = validate_skeleton(*skeleton); !valid) {
+    return Error{fmt::format("{}: {}", path.string(), valid.error().message)};
   }
-  return write_file_atomically(path, bvh::format(clip));
+  return skeleton;
+}
+
+Status write_clip(const Clip& clip, const std::filesystem::path& path,
+                  const FormatRegistry& registry) {
+  const FormatDescriptor* format = registry.dense_writer(path);
+  if (!format) return unknown_format(path, "output", registry.dense_writer_extensions());
+  return write_clip_as(*format, clip, path);
+}
+
+Status write_keys(const KeyedClip& keyed, const std::filesystem::path& path,
+                  const FormatRegistry& registry) {
+  const FormatDescriptor* format = registry.keys_writer(path);
+  if (!format) return unknown_format(path, "output", registry.keys_writer_extensions());
+  return write_keys_as(*format, keyed, path);
+}
+
+Result<const FormatDescriptor*> reduction_output_format(const std::filesystem::path& output,
+                                                        const FormatRegistry& registry) {
+  if (const FormatDescriptor* format = registry.reduction_writer(output)) return format;
+  return Error{fmt::format("unknown output format '{}' for {}; expected {}",
+                           output.extension().string(), output.string(),
+                           registry.reduction_writer_extensions())};
+}
+
+Status write_reduction(const FormatDescriptor& format, const KeyedClip& keyed, const Clip& curves,
+                       const std::filesystem::path& output) {
+  return format.write_keys ? write_keys_as(format, keyed, output)
+                           : write_clip_as(format, curves, output);
+}
+
+const FormatDescriptor* clip_format_of(const std::filesystem::path& path) {
+  const FormatDescriptor* format = builtin_formats().find(path);
+  return format && (format->read_clip || format->write_clip) ? format : nullptr;
 }
 
 }  // namespace keyfit

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "builtin_formats.h"
+
 namespace keyfit::keys_json {
 
 using Json = nlohmann::ordered_json;
@@ -86,6 +88,21 @@ Result<KeyedClip> parse(std::string_view text, std::string_view name, const Skel
   } catch (const nlohmann::json::exception& e) {
     return Error{fmt::format("{}: {}", name, e.what())};
   }
+}
+
+}  // namespace keyfit::keys_json
+
+namespace keyfit::keys_json {
+
+FormatDescriptor descriptor() {
+  FormatDescriptor keys;
+  keys.name = "keyfit keys";
+  keys.extensions = {".json"};
+  keys.writes.keys = true;
+  keys.curve_models = {CurveModel::weighted, CurveModel::hermite};
+  keys.rotation_forms = {RotationForm::euler_degrees};
+  keys.write_keys = [](const KeyedClip& keyed) -> Result<std::string> { return format(keyed); };
+  return keys;
 }
 
 }  // namespace keyfit::keys_json

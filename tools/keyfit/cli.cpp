@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-#include "keyfit/io/formats.h"
+#include "keyfit/io/format_registry.h"
 
 namespace keyfit::cli {
 
@@ -24,8 +24,12 @@ int report_usage_error(std::string_view message, std::string_view command) {
 }
 
 std::string unknown_clip_format(const std::filesystem::path& path, std::string_view role) {
-  if (clip_format_of(path)) return {};
-  return fmt::format("unknown {} format '{}'; expected .bvh", role, path.extension().string());
+  const FormatRegistry& registry = builtin_formats();
+  const bool input = role == "input";
+  if (input ? registry.clip_reader(path) : registry.dense_writer(path)) return {};
+  return fmt::format(
+      "unknown {} format '{}'; expected {}", role, path.extension().string(),
+      input ? registry.clip_reader_extensions() : registry.dense_writer_extensions());
 }
 
 std::string output_overwrites_input(const std::filesystem::path& input,

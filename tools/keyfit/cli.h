@@ -32,8 +32,8 @@ int report_failure(const Error& error);
 // Prints "keyfit: error: MESSAGE" and a hint to standard error and returns kExitUsage.
 int report_usage_error(std::string_view message, std::string_view command);
 
-// A usage error message when `path` (the command's "input" or "output") has no extension of a
-// clip format keyfit knows; empty when it has.
+// A usage error message when `path`, the command's "input" (read as a clip) or "output"
+// (written as a dense clip), has no extension of a format that can; empty when it has.
 std::string unknown_clip_format(const std::filesystem::path& path, std::string_view role);
 
 // A usage error message when `output` would overwrite `input` (same path, or the same file

@@ -41,8 +41,16 @@ Command add_convert_command(CLI::App& app) {
   auto options = std::make_shared<ConvertOptions>();
   CLI::App* command = app.add_subcommand(
       "convert", "Copy a capture to another file, every frame kept; formats by extension.");
-  command->add_option("IN", options->input, "Input capture file (.bvh)")->required();
-  command->add_option("OUT", options->output, "Output file (.bvh); never the input")->required();
+  const FormatRegistry& formats = builtin_formats();
+  command
+      ->add_option("IN", options->input,
+                   fmt::format("Input capture file ({})", formats.clip_reader_extensions()))
+      ->required();
+  command
+      ->add_option(
+          "OUT", options->output,
+          fmt::format("Output file ({}); never the input", formats.dense_writer_extensions()))
+      ->required();
   return {command, [options] { return run_convert(*options); }};
 }
 

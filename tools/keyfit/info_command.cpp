@@ -30,7 +30,7 @@ int run_info(const InfoOptions& options) {
   Result<Clip> clip = read_clip(options.input);
   if (!clip) return report_failure(clip.error());
 
-  const auto format = clip_format_of(options.input);
+  const std::string& format = builtin_formats().clip_reader(options.input)->name;
   const Skeleton& skeleton = clip->skeleton;
   const int end_sites =
       static_cast<int>(std::count_if(skeleton.joints.begin(), skeleton.joints.end(),
@@ -52,7 +52,7 @@ int run_info(const InfoOptions& options) {
   if (options.json) {
     nlohmann::ordered_json out;
     out["file"] = options.input;
-    out["format"] = format_name(*format);
+    out["format"] = format;
     out["frames"] = clip->frame_count;
     out["frame_time"] = clip->frame_time;
     out["frame_rate"] = fps;
@@ -71,7 +71,7 @@ int run_info(const InfoOptions& options) {
   }
 
   fmt::print("file:       {}\n", options.input);
-  fmt::print("format:     {}\n", format_name(*format));
+  fmt::print("format:     {}\n", format);
   fmt::print("frames:     {}\n", clip->frame_count);
   fmt::print("frame rate: {:.6g} fps (frame time {:.9g} s)\n", fps, clip->frame_time);
   fmt::print("duration:   {:.3f} s\n", duration);
@@ -98,7 +98,11 @@ Command add_info_command(CLI::App& app) {
       app.add_subcommand("info",
                          "Print a capture file's format, frames, frame rate, duration, joints and "
                          "channels with their kinds and value ranges.");
-  command->add_option("FILE", options->input, "Capture file to describe (.bvh)")->required();
+  command
+      ->add_option(
+          "FILE", options->input,
+          fmt::format("Capture file to describe ({})", builtin_formats().clip_reader_extensions()))
+      ->required();
   command->add_flag("--json", options->json, "Print the same facts as JSON");
   return {command, [options] { return run_info(*options); }};
 }

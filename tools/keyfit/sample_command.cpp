@@ -38,7 +38,10 @@ Command add_sample_command(CLI::App& app) {
   auto options = std::make_shared<SampleCommandOptions>();
   CLI::App* command = app.add_subcommand(
       "sample", "Write the built-in sample: a generated full-body walk with capture-like jitter.");
-  command->add_option("OUT", options->output, "Output file (.bvh)")->required();
+  command
+      ->add_option("OUT", options->output,
+                   fmt::format("Output file ({})", builtin_formats().dense_writer_extensions()))
+      ->required();
   SampleOptions& sample = options->sample;
   command->add_option("--duration", sample.duration_seconds, "Length in seconds")
       ->capture_default_str()

@@ -1,28 +1,46 @@
-// Reading and writing clips by file extension, so the program and later tools need not know
-// which formats exist. Readers and writers for each format live in their own files.
+// Reading and writing by file extension through a format registry (format_registry.h), so
+// the program and later tools need not know which formats exist. Every function takes the
+// registry to use, keyfit's built-in formats unless told. Errors name the path; writes are
+// atomic (see write_file_atomically): no partial file on failure.
 #pragma once
 
 #include <filesystem>
-#include <optional>
-#include <string>
-#include <string_view>
-#include <vector>
 
 #include "keyfit/clip.h"
+#include "keyfit/io/format_registry.h"
+#include "keyfit/keyed_clip.h"
 #include "keyfit/result.h"
 
 namespace keyfit {
 
-enum class ClipFormat { bvh };
+// A clip (skeleton and motion, or markers), checked with validate_clip. Unknown extension:
+// "walk.txt: unknown input format '.txt'; expected a .bvh file".
+Result<Clip> read_clip(const std::filesystem::path& path,
+                       const FormatRegistry& registry = builtin_formats());
+// A skeleton without motion (ASF), checked with validate_skeleton.
+Result<Skeleton> read_skeleton(const std::filesystem::path& path,
+                               const FormatRegistry& registry = builtin_formats());
 
-std::string_view format_name(ClipFormat format);  // "BVH"
-// The format a path's extension names (case-insensitive), if keyfit reads or writes it.
-std::optional<ClipFormat> clip_format_of(const std::filesystem::path& path);
-// Extensions of the formats clips can be read from or written to, e.g. {".bvh"}.
-std::vector<std::string> clip_extensions();
+// Every sample of a valid clip. Unknown extension:
+// "out.txt: unknown output format '.txt'; expected .bvh".
+Status write_clip(const Clip& clip, const std::filesystem::path& path,
+                  const FormatRegistry& registry = builtin_formats());
+// Valid keys (validate_keyed_clip), in a format that writes keys.
+Status write_keys(const KeyedClip& keyed, const std::filesystem::path& path,
+                  const FormatRegistry& registry = builtin_formats());
 
-Result<Clip> read_clip(const std::filesystem::path& path);
-// Writes atomically (see write_file_atomically): no partial file on failure.
-Status write_clip(const Clip& clip, const std::filesystem::path& path);
+// For `keyfit reduce`: the format an output path names (see
+// FormatRegistry::reduction_writer), or the usage message
+// "unknown output format '.txt' for x.txt; expected .json (keys) or .bvh".
+Result<const FormatDescriptor*> reduction_output_format(
+    const std::filesystem::path& output, const FormatRegistry& registry = builtin_formats());
+// Writes a reduction to `output` in `format` (from reduction_output_format): the keys when the
+// format writes keys, else `curves`, the keys sampled at every frame (sample_keyed_clip).
+Status write_reduction(const FormatDescriptor& format, const KeyedClip& keyed, const Clip& curves,
+                       const std::filesystem::path& output);
+
+// The built-in format that reads or writes clips at `path`, null if none. Only for
+// tools/keyfit/reduce_command.cpp until it calls reduction_output_format; remove then.
+const FormatDescriptor* clip_format_of(const std::filesystem::path& path);
 
 }  // namespace keyfit

@@ -1,0 +1,101 @@
+// Every file format keyfit reads or writes, described once, so that the program and the
+// library find readers and writers by a path's extension and never switch on extensions
+// themselves (ozz-animation's OzzImporter is the model: one interface, a file per format).
+//
+// A format is a FormatDescriptor: its name, its extensions, what it reads and writes, and the
+// functions that do it. Adding a format is one file that defines its descriptor plus one line
+// in register_builtin_formats (src/io/format_registry.cpp); tests add their own formats to a
+// registry of their own.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "keyfit/clip.h"
+#include "keyfit/fit/tolerance_fit.h"  // CurveModel
+#include "keyfit/keyed_clip.h"
+#include "keyfit/result.h"
+
+namespace keyfit {
+
+// How a file stores rotations.
+enum class RotationForm : std::uint8_t { euler_degrees, quaternion };
+
+struct FormatDescriptor {
+  std::string name;                     // for people: "BVH", shown by `keyfit info`
+  std::vector<std::string> extensions;  // lower case, with the dot: {".bvh"}
+  struct Reads {
+    bool clip = false;      // a skeleton with its motion (read_clip)
+    bool markers = false;   // a clip of markers without a skeleton (read_clip)
+    bool skeleton = false;  // a skeleton alone, motion in another file (read_skeleton)
+  } reads;
+  struct Writes {
+    bool dense = false;  // a clip, every sample (write_clip)
+    bool keys = false;   // fitted keys (write_keys)
+  } writes;
+  // Curve models write_keys stores exactly; empty when the format writes no keys.
+  std::vector<CurveModel> curve_models;
+  std::vector<RotationForm> rotation_forms;  // what the file can hold
+  // Set exactly when `reads` or `writes` says so (FormatRegistry::add checks). Writers get
+  // valid input (validate_clip, validate_keyed_clip) and return the file's bytes, which the
+  // registry's callers write atomically: no writer handles files or partial output.
+  std::function<Result<Clip>(const std::filesystem::path&)> read_clip;
+  std::function<Result<Skeleton>(const std::filesystem::path&)> read_skeleton;
+  std::function<Result<std::string>(const Clip&)> write_clip;
+  std::function<Result<std::string>(const KeyedClip&)> write_keys;
+};
+
+class FormatRegistry {
+ public:
+  // Refused, with a message naming the format, when the descriptor has no name or
+  // extensions, an extension is not lower case with a dot, `reads`/`writes` disagree with the
+  // functions set, or its name or an extension is registered already. Nothing is added then.
+  Status add(FormatDescriptor format);
+
+  const std::vector<FormatDescriptor>& formats() const { return formats_; }
+  // The format a path's extension (in any letter case) belongs to; null when none.
+  const FormatDescriptor* find(const std::filesystem::path& path) const;
+  // As find, and null unless the format can do what is asked.
+  const FormatDescriptor* clip_reader(const std::filesystem::path& path) const;
+  const FormatDescriptor* skeleton_reader(const std::filesystem::path& path) const;
+  const FormatDescriptor* dense_writer(const std::filesystem::path& path) const;
+  const FormatDescriptor* keys_writer(const std::filesystem::path& path) const;
+  // For a reduction's output: a format that writes keys gets the keys, any other that writes
+  // dense clips gets the fitted curves at every frame.
+  const FormatDescriptor* reduction_writer(const std::filesystem::path& path) const;
+
+  // Extensions for messages, in registration order: ".bvh", ".bvh or .c3d", ".a, .b or .c".
+  std::string clip_reader_extensions() const;
+  std::string skeleton_reader_extensions() const;
+  std::string dense_writer_extensions() const;
+  std::string keys_writer_extensions() const;
+  // Keys writers first, marked, then the other dense writers: ".json (keys) or .bvh".
+  std::string reduction_writer_extensions() const;
+
+ private:
+  const FormatDescriptor* by_extension(std::string_view extension) const;
+  Status check_new(const FormatDescriptor& format) const;
+  const FormatDescriptor* find_if(const std::filesystem::path& path,
+                                  bool (*can)(const FormatDescriptor&)) const;
+  // The extensions of the formats that `can`, each followed by `mark`.
+  std::vector<std::string> extensions_where(bool (*can)(const FormatDescriptor&),
+                                            std::string_view mark = "") const;
+
+  std::vector<FormatDescriptor> formats_;
+};
+
+// Adds keyfit's own formats: BVH (reads and writes clips) and keyfit's key file (.json,
+// writes keys). Each format's file defines a function that returns its descriptor
+// (src/io/builtin_formats.h), and this calls them from one list. Self-registration by static
+// initialisers would need no list, but the linker leaves out an object file of a static
+// library (.a) that nothing references, and its format with it, without a word.
+Status register_builtin_formats(FormatRegistry& registry);
+
+// The built-in formats, registered on first use (thread-safe) and never changed after: the
+// default of every function of formats.h. Other formats go into a registry of one's own.
+const FormatRegistry& builtin_formats();
+
+}  // namespace keyfit

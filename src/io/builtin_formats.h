@@ -1,0 +1,17 @@
+// The descriptors of keyfit's own formats, each defined in its format's file and registered
+// by register_builtin_formats.
+#pragma once
+
+#include "keyfit/io/format_registry.h"
+
+namespace keyfit {
+
+namespace bvh {
+FormatDescriptor descriptor();  // BVH: reads clips, writes dense clips
+}  // namespace bvh
+
+namespace keys_json {
+FormatDescriptor descriptor();  // keyfit's key file (.json): writes keys
+}  // namespace keys_json
+
+}  // namespace keyfit
