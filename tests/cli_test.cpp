@@ -369,6 +369,37 @@ TEST(Cli, ConvertToUnknownExtensionIsUsageError) {
   EXPECT_EQ(listing(dir), (std::vector<std::string>{"good.bvh", "in.fbx"}));
 }
 
+// The messages name the extensions the format registry knows, word for word as before it.
+TEST(Cli, UnknownExtensionMessagesNameTheKnownFormats) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = dir / "good.bvh";
+  write_file(input, kGoodBvh);
+  write_file(dir / "in.txt", kGoodBvh);
+  const std::string text = (dir / "x.txt").string();
+  const struct {
+    std::vector<std::string> arguments;
+    std::string message;
+  } cases[] = {
+      {{"info", (dir / "in.txt").string()}, "unknown input format '.txt'; expected .bvh"},
+      {{"convert", (dir / "in.txt").string(), (dir / "o.bvh").string()},
+       "unknown input format '.txt'; expected .bvh"},
+      {{"convert", input.string(), text}, "unknown output format '.txt'; expected .bvh"},
+      {{"sample", text}, "unknown output format '.txt'; expected .bvh"},
+      {{"reduce", input.string(), "-o", text},
+       "unknown output format '.txt' for " + text + "; expected .json (keys) or .bvh"},
+      {{"reduce", (dir / "in.txt").string(), "-o", (dir / "k.json").string()},
+       "unknown input format '.txt'; expected .bvh"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const RunResult run = run_keyfit(arguments);
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_EQ(run.err, "keyfit: error: " + message + "\nRun 'keyfit " + arguments[0] +
+                           " --help' for usage.\n");
+  }
+  EXPECT_EQ(listing(dir), (std::vector<std::string>{"good.bvh", "in.txt"}));
+}
+
 TEST(Cli, ConvertRefusesToOverwriteItsInput) {
   const fs::path dir = scratch_dir();
   const fs::path sub = dir / "sub";

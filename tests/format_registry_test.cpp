@@ -1,0 +1,283 @@
+// The format registry (format_registry.h, formats.h): the built-ins' descriptors, the
+// look-ups and messages, refused registrations, and a fake format defined here that reads,
+// writes and takes a reduction with no other change to keyfit (ozz-animation's importer
+// tests do the same with a fake importer).
+#include "keyfit/io/format_registry.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "keyfit/io/file.h"
+#include "keyfit/io/formats.h"
+#include "keyfit/io/keys_json.h"
+#include "test_support.h"
+
+namespace keyfit {
+namespace {
+
+namespace fs = std::filesystem;
+using enum ChannelType;
+
+// The fake format's fixed skeleton: one joint "Root" rotating in ZXY order.
+Skeleton fake_skeleton() {
+  return testing::one_joint_clip({z_rotation, x_rotation, y_rotation}, {{0}, {0}, {0}}).skeleton;
+}
+
+// ".fake" text: "dense FRAME_TIME FRAMES" and the samples channel by channel, or "keys" and
+// each channel's key count. It reads back only the dense form.
+Result<Clip> read_fake(const fs::path& path) {
+  Result<std::string> text = read_text_file(path);
+  if (!text) return text.error();
+  std::istringstream in(*text);
+  std::string kind;
+  Clip clip;
+  clip.skeleton = fake_skeleton();
+  if (!(in >> kind >> clip.frame_time >> clip.frame_count) || kind != "dense") {
+    return Error{path.string() + ": not a dense fake file"};
+  }
+  for (double value = 0; in >> value;) clip.samples.push_back(value);
+  return clip;
+}
+
+Result<std::string> write_fake_clip(const Clip& clip) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "dense " << clip.frame_time << ' ' << clip.frame_count;
+  for (double value : clip.samples) out << ' ' << value;
+  return out.str() + "\n";
+}
+
+Result<std::string> write_fake_keys(const KeyedClip& keyed) {
+  std::string out = "keys";
+  for (const KeyedChannel& channel : keyed.channels)
+    out += ' ' + std::to_string(channel.keys.size());
+  return out + "\n";
+}
+
+FormatDescriptor fake_format() {
+  FormatDescriptor fake;
+  fake.name = "Fake";
+  fake.extensions = {".fake"};
+  fake.reads.clip = fake.reads.skeleton = true;
+  fake.writes.dense = fake.writes.keys = true;
+  fake.curve_models = {CurveModel::hermite};
+  fake.rotation_forms = {RotationForm::euler_degrees};
+  fake.read_clip = read_fake;
+  fake.read_skeleton = [](const fs::path&) -> Result<Skeleton> { return fake_skeleton(); };
+  fake.write_clip = write_fake_clip;
+  fake.write_keys = write_fake_keys;
+  return fake;
+}
+
+// The built-ins and the fake format.
+FormatRegistry registry_with_fake() {
+  FormatRegistry registry;
+  EXPECT_TRUE(register_builtin_formats(registry).ok());
+  const Status added = registry.add(fake_format());
+  EXPECT_TRUE(added.ok()) << added.error().message;
+  return registry;
+}
+
+// A slow ramp on every channel, 40 frames.
+Clip ramp_clip() {
+  std::vector<std::vector<double>> values(3);
+  for (int f = 0; f < 40; ++f) {
+    for (int c = 0; c < 3; ++c) values[c].push_back(0.5 * f * (c + 1));
+  }
+  return testing::one_joint_clip({z_rotation, x_rotation, y_rotation}, values, 1.0 / 30);
+}
+
+KeyedClip two_key_clip() {
+  KeyedClip keyed;
+  keyed.skeleton = fake_skeleton();
+  keyed.frame_count = 10;
+  for (int c = 0; c < 3; ++c) {
+    keyed.channels.push_back({{{0, 0, {3, 0}, {3, 0}}, {9, 1.0 * c, {3, 0}, {3, 0}}}});
+  }
+  return keyed;
+}
+
+TEST(FormatRegistry, BuiltinDescriptors) {
+  const auto& formats = builtin_formats().formats();
+  ASSERT_EQ(formats.size(), 2u);
+  const FormatDescriptor& bvh = formats[0];
+  EXPECT_EQ(bvh.name, "BVH");
+  EXPECT_EQ(bvh.extensions, (std::vector<std::string>{".bvh"}));
+  EXPECT_TRUE(bvh.reads.clip);
+  EXPECT_FALSE(bvh.reads.markers || bvh.reads.skeleton);
+  EXPECT_TRUE(bvh.writes.dense);
+  EXPECT_FALSE(bvh.writes.keys);
+  EXPECT_TRUE(bvh.curve_models.empty());
+  EXPECT_EQ(bvh.rotation_forms, (std::vector<RotationForm>{RotationForm::euler_degrees}));
+  const FormatDescriptor& keys = formats[1];
+  EXPECT_EQ(keys.name, "keyfit keys");
+  EXPECT_EQ(keys.extensions, (std::vector<std::string>{".json"}));
+  EXPECT_FALSE(keys.reads.clip || keys.reads.markers || keys.reads.skeleton);
+  EXPECT_FALSE(keys.writes.dense);
+  EXPECT_TRUE(keys.writes.keys);
+  EXPECT_EQ(keys.curve_models,
+            (std::vector<CurveModel>{CurveModel::weighted, CurveModel::hermite}));
+  EXPECT_EQ(keys.rotation_forms, (std::vector<RotationForm>{RotationForm::euler_degrees}));
+}
+
+TEST(FormatRegistry, LooksUpByExtensionInAnyCase) {
+  const FormatRegistry& registry = builtin_formats();
+  EXPECT_EQ(registry.find("dir/walk.BVH"), &registry.formats()[0]);
+  EXPECT_EQ(registry.clip_reader("walk.bvh"), &registry.formats()[0]);
+  EXPECT_EQ(registry.dense_writer("walk.Bvh"), &registry.formats()[0]);
+  EXPECT_EQ(registry.keys_writer("k.JSON"), &registry.formats()[1]);
+  EXPECT_EQ(registry.reduction_writer("k.json"), &registry.formats()[1]);
+  EXPECT_EQ(registry.reduction_writer("c.bvh"), &registry.formats()[0]);
+  EXPECT_EQ(registry.clip_reader("k.json"), nullptr);
+  EXPECT_EQ(registry.keys_writer("c.bvh"), nullptr);
+  EXPECT_EQ(registry.skeleton_reader("c.bvh"), nullptr);
+  EXPECT_EQ(registry.find("walk"), nullptr);
+  EXPECT_EQ(registry.find(".bvh"), nullptr);  // a hidden file's name, no extension
+}
+
+// The program's messages (tests/cli_test.cpp runs them) come from these.
+TEST(FormatRegistry, BuiltinMessages) {
+  const FormatRegistry& registry = builtin_formats();
+  EXPECT_EQ(registry.clip_reader_extensions(), ".bvh");
+  EXPECT_EQ(registry.dense_writer_extensions(), ".bvh");
+  EXPECT_EQ(registry.keys_writer_extensions(), ".json");
+  EXPECT_EQ(registry.reduction_writer_extensions(), ".json (keys) or .bvh");
+  EXPECT_EQ(read_clip("walk.txt").error().message,
+            "walk.txt: unknown input format '.txt'; expected a .bvh file");
+  EXPECT_EQ(write_clip(Clip{}, "out.txt").error().message,
+            "out.txt: unknown output format '.txt'; expected .bvh");
+  EXPECT_EQ(write_keys(KeyedClip{}, "k.bvh").error().message,
+            "k.bvh: unknown output format '.bvh'; expected .json");
+  EXPECT_EQ(reduction_output_format("x.txt").error().message,
+            "unknown output format '.txt' for x.txt; expected .json (keys) or .bvh");
+  EXPECT_EQ(read_skeleton("a.asf").error().message,
+            "a.asf: unknown skeleton format '.asf'; expected a format that reads skeletons "
+            "alone; none is known");
+}
+
+TEST(FormatRegistry, RefusesATakenExtensionOrName) {
+  FormatRegistry registry;
+  ASSERT_TRUE(register_builtin_formats(registry).ok());
+  FormatDescriptor clash = fake_format();
+  clash.extensions = {".fake", ".bvh"};
+  EXPECT_EQ(registry.add(clash).error().message,
+            "format 'Fake' cannot register .bvh: format 'BVH' has it already");
+  clash.extensions = {".fake", ".fake"};
+  EXPECT_EQ(registry.add(clash).error().message,
+            "format 'Fake' cannot register .fake: format 'Fake' has it already");
+  clash = fake_format();
+  clash.name = "BVH";
+  EXPECT_EQ(registry.add(clash).error().message, "format name 'BVH' is registered already");
+  EXPECT_EQ(registry.formats().size(), 2u);  // nothing added by a refusal
+  EXPECT_EQ(register_builtin_formats(registry).error().message,
+            "format name 'BVH' is registered already");
+}
+
+TEST(FormatRegistry, RefusesAnInconsistentDescriptor) {
+  FormatRegistry registry;
+  using F = FormatDescriptor;
+  const struct {
+    void (*spoil)(F&);
+    std::string message;
+  } cases[] = {
+      {[](F& f) { f.name = ""; }, "a format needs a name"},
+      {[](F& f) { f.extensions = {}; }, "format 'Fake' has no extensions"},
+      {[](F& f) { f.extensions = {".FAKE"}; },
+       "format 'Fake': extension '.FAKE' must be a dot and lower-case text"},
+      {[](F& f) { f.extensions = {"fake"}; },
+       "format 'Fake': extension 'fake' must be a dot and lower-case text"},
+      {[](F& f) { f.reads.clip = false; },
+       "format 'Fake': reads.clip/reads.markers and read_clip disagree"},
+      {[](F& f) { f.read_skeleton = nullptr; },
+       "format 'Fake': reads.skeleton and read_skeleton disagree"},
+      {[](F& f) { f.writes.dense = false; }, "format 'Fake': writes.dense and write_clip disagree"},
+      {[](F& f) { f.write_keys = nullptr; }, "format 'Fake': writes.keys and write_keys disagree"},
+      {[](F& f) { f.curve_models = {}; }, "format 'Fake': writes.keys and curve_models disagree"},
+  };
+  for (const auto& [spoil, message] : cases) {
+    FormatDescriptor format = fake_format();
+    spoil(format);
+    const Status added = registry.add(std::move(format));
+    EXPECT_EQ(added ? "added" : added.error().message, message);
+  }
+  EXPECT_TRUE(registry.formats().empty());
+  EXPECT_TRUE(registry.add(fake_format()).ok());
+}
+
+TEST(FormatRegistry, FakeFormatReadsAndWritesThroughTheRegistry) {
+  const FormatRegistry registry = registry_with_fake();
+  EXPECT_EQ(registry.clip_reader_extensions(), ".bvh or .fake");
+  EXPECT_EQ(registry.reduction_writer_extensions(), ".json (keys), .fake (keys) or .bvh");
+  const fs::path dir = testing::scratch_dir();
+  const Clip clip = ramp_clip();
+  ASSERT_TRUE(write_clip(clip, dir / "ramp.FAKE", registry).ok());
+  Result<Clip> back = read_clip(dir / "ramp.FAKE", registry);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->samples, clip.samples);
+  EXPECT_EQ(back->frame_time, clip.frame_time);
+  EXPECT_EQ(back->channel_label(2), "Root.Yrotation");
+  ASSERT_TRUE(write_keys(two_key_clip(), dir / "k.fake", registry).ok());
+  EXPECT_EQ(testing::read_file(dir / "k.fake"), "keys 2 2 2\n");
+  Result<Skeleton> skeleton = read_skeleton(dir / "any.fake", registry);
+  ASSERT_TRUE(skeleton.ok()) << skeleton.error().message;
+  EXPECT_EQ(skeleton->channel_label(0), "Root.Zrotation");
+  EXPECT_EQ(read_clip(dir / "k.fake", registry).error().message,
+            (dir / "k.fake").string() + ": not a dense fake file");
+}
+
+TEST(FormatRegistry, RefusesInvalidDataBeforeTheFormatSeesIt) {
+  const FormatRegistry registry = registry_with_fake();
+  const fs::path dir = testing::scratch_dir();
+  Clip clip = ramp_clip();
+  clip.samples.pop_back();
+  EXPECT_EQ(write_clip(clip, dir / "bad.fake", registry).error().message,
+            (dir / "bad.fake").string() + ": not written: 119 samples for 3 channels x 40 frames");
+  KeyedClip keyed = two_key_clip();
+  keyed.channels[1].keys.clear();
+  EXPECT_EQ(write_keys(keyed, dir / "bad.fake", registry).error().message,
+            (dir / "bad.fake").string() + ": not written: channel 1 has no keys");
+  // A reader's own mistake is caught too.
+  testing::write_file(dir / "short.fake", "dense 0.1 3 1 2 3\n");
+  EXPECT_EQ(read_clip(dir / "short.fake", registry).error().message,
+            (dir / "short.fake").string() + ": 3 samples for 3 channels x 3 frames");
+  EXPECT_FALSE(fs::exists(dir / "bad.fake"));
+}
+
+// What `keyfit reduce` does, at library level: read, fit, and write each output in the format
+// its path names, the keys or the curves at every frame.
+TEST(FormatRegistry, FakeFormatTakesAReduction) {
+  const FormatRegistry registry = registry_with_fake();
+  const fs::path dir = testing::scratch_dir();
+  ASSERT_TRUE(write_clip(ramp_clip(), dir / "in.fake", registry).ok());
+  Result<Clip> clip = read_clip(dir / "in.fake", registry);
+  ASSERT_TRUE(clip.ok()) << clip.error().message;
+  ToleranceOptions options;
+  options.rotation_tolerance = 0.1;
+  Result<ToleranceFit> fit = reduce_to_tolerance(*clip, options);
+  ASSERT_TRUE(fit.ok()) << fit.error().message;
+  const Clip curves = sample_keyed_clip(fit->keyed);
+  for (const char* name : {"keys.fake", "keys.json", "curves.bvh"}) {
+    Result<const FormatDescriptor*> format = reduction_output_format(dir / name, registry);
+    ASSERT_TRUE(format.ok()) << format.error().message;
+    ASSERT_TRUE(write_reduction(**format, fit->keyed, curves, dir / name).ok()) << name;
+  }
+  std::string counts = "keys";
+  for (const KeyedChannel& channel : fit->keyed.channels) {
+    counts += ' ' + std::to_string(channel.keys.size());
+  }
+  EXPECT_EQ(testing::read_file(dir / "keys.fake"), counts + "\n");
+  EXPECT_EQ(testing::read_file(dir / "keys.json"), keys_json::format(fit->keyed));
+  Result<Clip> dense = read_clip(dir / "curves.bvh", registry);
+  ASSERT_TRUE(dense.ok()) << dense.error().message;
+  EXPECT_EQ(dense->samples, curves.samples);
+  EXPECT_EQ(reduction_output_format(dir / "x.txt", registry).error().message,
+            "unknown output format '.txt' for " + (dir / "x.txt").string() +
+                "; expected .json (keys), .fake (keys) or .bvh");
+}
+
+}  // namespace
+}  // namespace keyfit
