@@ -4,16 +4,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "builtin_formats.h"
+
 namespace keyfit::keys_json {
 
 using Json = nlohmann::ordered_json;
 
 std::string format(const KeyedClip& keyed) {
   Json channels = Json::array();
-  Clip layout;  // channel labels come from the skeleton
-  layout.skeleton = keyed.skeleton;
   for (std::size_t c = 0; c < keyed.channels.size(); ++c) {
-    const ChannelRef ref = layout.channel_ref(static_cast<int>(c));
+    const ChannelRef ref = keyed.skeleton.channel_ref(static_cast<int>(c));
     Json keys = Json::array();
     for (const Key& key : keyed.channels[c].keys) {
       keys.push_back({{"frame", key.frame},
@@ -54,11 +54,9 @@ Result<KeyedClip> read_document(const Json& document, const Skeleton& skeleton) 
   if (!channels.is_array() || static_cast<int>(channels.size()) != skeleton.channel_count()) {
     return Error{fmt::format("expected {} channels", skeleton.channel_count())};
   }
-  Clip layout;
-  layout.skeleton = skeleton;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     const Json& channel = channels[c];
-    const ChannelRef ref = layout.channel_ref(static_cast<int>(c));
+    const ChannelRef ref = skeleton.channel_ref(static_cast<int>(c));
     const std::string expected_joint = skeleton.joints[ref.joint].name;
     if (channel.value("joint", "") != expected_joint ||
         channel.value("channel", "") != channel_name(ref.type)) {
@@ -90,6 +88,21 @@ Result<KeyedClip> parse(std::string_view text, std::string_view name, const Skel
   } catch (const nlohmann::json::exception& e) {
     return Error{fmt::format("{}: {}", name, e.what())};
   }
+}
+
+}  // namespace keyfit::keys_json
+
+namespace keyfit::keys_json {
+
+FormatDescriptor descriptor() {
+  FormatDescriptor keys;
+  keys.name = "keyfit keys";
+  keys.extensions = {".json"};
+  keys.writes.keys = true;
+  keys.curve_models = {CurveModel::weighted, CurveModel::hermite};
+  keys.rotation_forms = {RotationForm::euler_degrees};
+  keys.write_keys = [](const KeyedClip& keyed) -> Result<std::string> { return format(keyed); };
+  return keys;
 }
 
 }  // namespace keyfit::keys_json

@@ -10,14 +10,11 @@
 #include "cli.h"
 #include "keyfit/io/file.h"
 #include "keyfit/io/formats.h"
-#include "keyfit/io/keys_json.h"
 #include "keyfit/io/summary_json.h"
 #include "keyfit/reduce.h"
 
 namespace keyfit::cli {
 namespace {
-
-enum class OutputKind { keys_json, clip };
 
 struct ReduceOptions {
   std::string input;
@@ -50,13 +47,6 @@ std::string extension_of(const std::string& path) {
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return extension;
-}
-
-Result<OutputKind> output_kind(const std::string& output) {
-  if (extension_of(output) == ".json") return OutputKind::keys_json;
-  if (clip_format_of(output)) return OutputKind::clip;
-  return Error{fmt::format("unknown output format '{}' for {}; expected .json (keys) or .bvh",
-                           std::filesystem::path(output).extension().string(), output)};
 }
 
 // The settings the command line gave; the option checks admit only these names.
@@ -181,11 +171,11 @@ int run_reduce(ReduceOptions options) {
         fmt::format("--summary writes JSON: expected a .json file, got {}", options.summary),
         "reduce");
   }
-  std::vector<OutputKind> kinds;
+  std::vector<const FormatDescriptor*> formats;
   for (const std::string& output : options.outputs) {
-    Result<OutputKind> kind = output_kind(output);
-    if (!kind) return report_usage_error(kind.error().message, "reduce");
-    kinds.push_back(*kind);
+    Result<const FormatDescriptor*> format = reduction_output_format(output);
+    if (!format) return report_usage_error(format.error().message, "reduce");
+    formats.push_back(*format);
   }
   std::vector<std::string> written_files = options.outputs;
   if (!options.summary.empty()) written_files.push_back(options.summary);
@@ -216,10 +206,8 @@ int run_reduce(ReduceOptions options) {
     Status written;
     if (i == options.outputs.size()) {
       written = write_file_atomically(output, summary_json::format(reduction, options.input));
-    } else if (kinds[i] == OutputKind::keys_json) {
-      written = write_file_atomically(output, keys_json::format(reduction.keyed));
     } else {
-      written = write_clip(fitted, output);
+      written = write_reduction(*formats[i], reduction.keyed, fitted, output);
     }
     if (!written) {
       // A failed run leaves no outputs: remove the ones this run already wrote.
