@@ -25,6 +25,8 @@ target_compile_definitions(keyfit_quality PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOC
 # Run: build/bench/keyfit_filtering --help
 add_executable(keyfit_filtering filtering.cpp)
 target_link_libraries(keyfit_filtering PRIVATE keyfit_core CLI11::CLI11 keyfit_warnings)
+# The private numerics (src/numerics) give its medians, as keyfit's own.
+target_include_directories(keyfit_filtering PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(keyfit_filtering PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
 
 # The baselines' tests. tests/CMakeLists.txt also compiles tests/baselines_test.cpp into

@@ -60,6 +60,7 @@
 #include "keyfit/metrics.h"
 #include "keyfit/noise.h"
 #include "keyfit/rotation.h"
+#include "numerics/robust_stats.h"
 
 namespace keyfit {
 namespace {
@@ -155,9 +156,7 @@ Row filter_row(std::string method, std::string setting, const Clip& clean, const
 }
 
 double median(std::vector<double> values) {
-  if (values.empty()) return std::nan("");
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
+  return values.empty() ? std::nan("") : numerics::upper_median(values);
 }
 
 // The options that differ from ToleranceOptions' defaults, for the table.

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "numerics/robust_stats.h"
+
 namespace keyfit {
 namespace {
 
@@ -216,27 +218,6 @@ Status validate_despike_options(const DespikeOptions& options) {
   return {};
 }
 
-namespace {
-
-// Median of the values; they are reordered. Mean of the middle two for an even count.
-double median(std::vector<double>& v) {
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), middle, v.end());
-  if (v.size() % 2 == 1) return *middle;
-  return (*middle + *std::max_element(v.begin(), middle)) / 2;
-}
-
-// 1.4826 times the median absolute deviation: the standard deviation for Gaussian values,
-// unmoved by a minority of outliers.
-double robust_deviation(std::span<const double> values) {
-  std::vector<double> v(values.begin(), values.end());
-  const double centre = median(v);
-  for (double& e : v) e = std::abs(e - centre);
-  return 1.4826 * median(v);
-}
-
-}  // namespace
-
 int despike(std::span<double> values, const DespikeOptions& options) {
   assert(validate_despike_options(options).ok());
   if (!validate_despike_options(options).ok()) return 0;
@@ -255,7 +236,7 @@ int despike(std::span<double> values, const DespikeOptions& options) {
       scratch.push_back(x(i - k));
       scratch.push_back(x(i + k));
     }
-    local[static_cast<std::size_t>(i)] = median(scratch);
+    local[static_cast<std::size_t>(i)] = numerics::median(scratch);
     residual[static_cast<std::size_t>(i)] = x(i) - local[static_cast<std::size_t>(i)];
   }
   const std::span<const double> inner = std::span<const double>(residual).subspan(1, n - 2);
@@ -263,13 +244,13 @@ int despike(std::span<double> values, const DespikeOptions& options) {
   // Noise scale: the channel's, raised where the noise is locally higher (captures are often
   // quiet at rest and noisy in motion, and a fast motion leaves large residuals too).
   const auto [low, high] = std::minmax_element(values.begin(), values.end());
-  const double channel_scale = std::max(robust_deviation(inner), 1e-9 * (*high - *low));
+  const double channel_scale = std::max(numerics::robust_deviation(inner), 1e-9 * (*high - *low));
   std::vector<double> band(values.size(), options.threshold * channel_scale);
   const auto span = static_cast<std::ptrdiff_t>(options.noise_window);
   if (span > 0 && span < n - 2) {
     for (std::ptrdiff_t i = 1; i + 1 < n; ++i) {
       const std::ptrdiff_t first = std::clamp<std::ptrdiff_t>(i - span / 2, 1, n - 1 - span);
-      const double scale = robust_deviation(inner.subspan(first - 1, span));
+      const double scale = numerics::robust_deviation(inner.subspan(first - 1, span));
       band[static_cast<std::size_t>(i)] = options.threshold * std::max(channel_scale, scale);
     }
   }

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "numerics/banded.h"
+
 namespace keyfit::fit {
 
 void KeyLayout::set_uniform_handles() {
@@ -44,57 +46,9 @@ double segment_parameter(const KeyLayout& layout, int k, int f) {
 
 namespace {
 
-constexpr int kBand = 5;  // half-bandwidth: the unknowns of two neighbouring keys, minus one
-
-// A symmetric positive definite banded matrix and its Cholesky factor, in place.
-class BandedSystem {
- public:
-  // The storage is the caller's (resized and cleared here), so that the many small solves of
-  // key selection do not each allocate.
-  BandedSystem(int n, std::vector<double>& a, std::vector<double>& b) : n_(n), a_(a), b_(b) {
-    a_.assign(static_cast<std::size_t>(n) * (kBand + 1), 0.0);
-    b_.assign(n, 0.0);
-  }
-
-  // A(i, j) for |i - j| <= kBand, stored by the smaller index.
-  double& at(int i, int j) {
-    if (i > j) std::swap(i, j);
-    return a_[static_cast<std::size_t>(i) * (kBand + 1) + (j - i)];
-  }
-  double& rhs(int i) { return b_[i]; }
-
-  // Solves in place; the solution replaces the right-hand side.
-  const std::vector<double>& solve() {
-    // L stored over A: l(i, j) for j in [i - kBand, i] kept at at(j, i).
-    for (int i = 0; i < n_; ++i) {
-      for (int j = std::max(0, i - kBand); j <= i; ++j) {
-        double sum = at(j, i);
-        for (int k = std::max(0, i - kBand); k < j; ++k) sum -= at(k, i) * at(k, j);
-        if (j == i) {
-          at(i, i) = std::sqrt(std::max(sum, 1e-300));
-        } else {
-          at(j, i) = sum / at(j, j);
-        }
-      }
-    }
-    for (int i = 0; i < n_; ++i) {  // L z = b
-      double sum = b_[i];
-      for (int k = std::max(0, i - kBand); k < i; ++k) sum -= at(k, i) * b_[k];
-      b_[i] = sum / at(i, i);
-    }
-    for (int i = n_ - 1; i >= 0; --i) {  // L' x = z
-      double sum = b_[i];
-      for (int k = i + 1; k <= std::min(n_ - 1, i + kBand); ++k) sum -= at(i, k) * b_[k];
-      b_[i] = sum / at(i, i);
-    }
-    return b_;
-  }
-
- private:
-  int n_;
-  std::vector<double>& a_;
-  std::vector<double>& b_;
-};
+// Half-bandwidth: the unknowns of two neighbouring keys, minus one.
+constexpr int kBand = 5;
+using BandedSystem = numerics::BandedSpd<kBand, numerics::Factor::cholesky>;
 
 // The four coefficients of (v_k, s_out_k, v_k+1, s_in_k+1) at parameter u of segment k.
 std::array<double, 4> coefficients(const KeyLayout& layout, int k, double u) {
@@ -114,7 +68,8 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
   if (keys == 0) return;
   // Unknown indices per key: value, slope in, slope out (equal unless a corner); -1 if fixed.
   thread_local std::vector<std::array<int, 3>> index;
-  thread_local std::vector<double> matrix;
+  // Kept between calls, so that the many small solves of key selection do not each allocate.
+  thread_local numerics::BandWorkspace workspace;
   thread_local std::vector<double> rhs;
   index.assign(keys, {-1, -1, -1});
   int n = 0;
@@ -125,13 +80,14 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
     index[k][2] = values.is_corner(k) ? n++ : index[k][1];
   }
   if (n == 0) return;
-  BandedSystem system(n, matrix, rhs);
+  BandedSystem system(n, workspace);
+  rhs.assign(n, 0.0);
 
   auto add_row = [&](const std::array<int, 4>& unknown, const std::array<double, 4>& c,
                      double target) {
     for (int p = 0; p < 4; ++p) {
       if (unknown[p] < 0) continue;
-      system.rhs(unknown[p]) += c[p] * target;
+      rhs[unknown[p]] += c[p] * target;
       for (int q = p; q < 4; ++q) {
         if (unknown[q] >= 0) system.at(unknown[p], unknown[q]) += c[p] * c[q];
       }
@@ -169,12 +125,14 @@ void solve_values(std::span<const double> data, const KeyLayout& layout,
     const double weight = 1e-8 * handle * handle;
     for (int s : {index[k][1], index[k][2]}) {
       system.at(s, s) += weight;
-      system.rhs(s) += weight * prior;
+      rhs[s] += weight * prior;
       if (!values.is_corner(k)) break;
     }
     system.at(index[k][0], index[k][0]) += 1e-12;
   }
-  const std::vector<double>& x = system.solve();
+  system.factor();
+  system.solve(rhs);
+  const std::vector<double>& x = rhs;
   for (int k = first_key; k <= last_key; ++k) {
     if (index[k][0] < 0) continue;
     values.value[k] = x[index[k][0]];

@@ -9,6 +9,7 @@
 #include "fit/key_edits.h"
 #include "fit/still_spans.h"
 #include "keyfit/fit/signal.h"
+#include "numerics/small_dense.h"
 
 namespace keyfit::fit {
 namespace {
@@ -18,8 +19,8 @@ namespace {
 bool free_segment_fits(std::span<const double> data, int a, int b, double limit) {
   const int n = b - a + 1;
   if (n <= 4) return true;  // four unknowns meet four frames exactly
-  double m[4][4] = {};
-  double r[4] = {};
+  numerics::SmallMatrix<4> m{};
+  numerics::SmallVector<4> r{};
   const double d = b - a;
   // Centred on the segment's mean for conditioning.
   double mean = 0;
@@ -33,30 +34,7 @@ bool free_segment_fits(std::span<const double> data, int a, int b, double limit)
       for (int q = p; q < 4; ++q) m[p][q] += h[p] * h[q];
     }
   }
-  // Cholesky of the 4x4 normal matrix.
-  double l[4][4] = {};
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      double sum = m[j][i];
-      for (int k = 0; k < j; ++k) sum -= l[i][k] * l[j][k];
-      if (i == j) {
-        l[i][i] = std::sqrt(std::max(sum, 1e-18));
-      } else {
-        l[i][j] = sum / l[j][j];
-      }
-    }
-  }
-  double x[4];
-  for (int i = 0; i < 4; ++i) {
-    double sum = r[i];
-    for (int k = 0; k < i; ++k) sum -= l[i][k] * x[k];
-    x[i] = sum / l[i][i];
-  }
-  for (int i = 3; i >= 0; --i) {
-    double sum = x[i];
-    for (int k = i + 1; k < 4; ++k) sum -= l[k][i] * x[k];
-    x[i] = sum / l[i][i];
-  }
+  const numerics::SmallVector<4> x = numerics::cholesky_solve<4>(m, r, 1e-18);
   for (int f = a; f <= b; ++f) {
     const auto h = hermite_basis((f - a) / d);
     const double y = h[0] * x[0] + h[1] * x[1] + h[2] * x[2] + h[3] * x[3];

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "numerics/robust_stats.h"
 #include "parallel.h"
 
 namespace keyfit {
@@ -21,13 +22,6 @@ void covered_frames(double frame_a, double frame_b, bool last_segment, int& firs
   first = static_cast<int>(std::ceil(frame_a));
   last = last_segment ? static_cast<int>(std::floor(frame_b))
                       : static_cast<int>(std::ceil(frame_b)) - 1;
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
 }
 
 // Squared error of one candidate segment, evaluated directly.
@@ -275,7 +269,7 @@ PaperStart paper_start(std::span<const double> values, const PaperOptions& optio
   const int n = static_cast<int>(frames.size());
   std::vector<double> spacing;
   for (int k = 0; k + 1 < n; ++k) spacing.push_back(frames[k + 1] - frames[k]);
-  const double typical = std::max(1.0, median(spacing));
+  const double typical = std::max(1.0, numerics::upper_median(spacing));
   for (int k = 0; k < n; ++k) {
     // The shared tangent's frame part: the harmonic mean of the neighbouring intervals keeps
     // both segments monotonic (it is below twice the shorter one).

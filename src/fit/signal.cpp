@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "numerics/robust_stats.h"
+
 namespace keyfit {
 
 double estimate_jitter(std::span<const double> values) {
@@ -19,9 +21,8 @@ double estimate_jitter(std::span<const double> values) {
   double mean = 0;
   for (double v : fourth) mean += v;
   mean /= static_cast<double>(fourth.size());
-  const auto middle = fourth.begin() + static_cast<std::ptrdiff_t>(fourth.size() / 2);
-  std::nth_element(fourth.begin(), middle, fourth.end());
-  const double robust = 1.4826 * *middle / std::sqrt(70.0);
+  const double robust =
+      numerics::kMadToDeviation * numerics::upper_median(fourth) / std::sqrt(70.0);
   // Data stored with few digits repeat values, so most differences are exactly zero and the
   // median says nothing; the mean absolute difference (sqrt(2/pi) deviations for Gaussian
   // noise) still sees the quantisation noise.

@@ -5,89 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include "numerics/banded.h"
+
 namespace keyfit {
 namespace {
-
-// A symmetric positive definite band matrix of half-bandwidth P, factored as L D L'
-// (L unit lower triangular), with the solve and the band of the inverse that the trace of
-// the hat matrix needs. P is a template parameter so that the inner loops unroll: the
-// smoother solves many of these per channel.
-template <int P>
-class BandLdl {
- public:
-  // The matrix's storage lives in `workspace` (resized, not freed): a smoother solves many
-  // systems of one size, and fresh buffers for each cost page faults.
-  BandLdl(int n, std::vector<double>& workspace) : n_(n), storage_(workspace) {
-    storage_.resize(static_cast<std::size_t>(n) * (2 * P + 3));
-    a_ = storage_.data();
-    inverse_ = a_ + static_cast<std::size_t>(n) * (P + 1);
-    z_ = inverse_ + n;
-  }
-
-  // A(i, j) for i - P <= j <= i (the lower band); after factor(), L(i, j) for j < i and D(i)
-  // at j == i.
-  double& at(int i, int j) { return a_[static_cast<std::ptrdiff_t>(i) * (P + 1) + (i - j)]; }
-
-  void factor() {
-    for (int i = 0; i < n_; ++i) {
-      const int first = std::max(0, i - P);
-      for (int j = first; j < i; ++j) {
-        double sum = at(i, j);
-        for (int k = first; k < j; ++k) sum -= at(i, k) * at(j, k) * at(k, k);
-        at(i, j) = sum * inverse_[j];
-      }
-      double d = at(i, i);
-      for (int k = first; k < i; ++k) d -= at(i, k) * at(i, k) * at(k, k);
-      // A = I + lambda D'D has every eigenvalue >= 1; rounding can only make a pivot small.
-      at(i, i) = std::max(d, std::numeric_limits<double>::min());
-      inverse_[i] = 1.0 / at(i, i);
-    }
-  }
-
-  std::vector<double> solve(std::span<const double> b) {
-    std::vector<double> x(b.begin(), b.end());
-    for (int i = 0; i < n_; ++i) {
-      for (int k = std::max(0, i - P); k < i; ++k) x[i] -= at(i, k) * x[k];
-    }
-    for (int i = 0; i < n_; ++i) x[i] *= inverse_[i];
-    for (int i = n_ - 1; i >= 0; --i) {
-      for (int k = i + 1; k <= std::min(n_ - 1, i + P); ++k) x[i] -= at(k, i) * x[k];
-    }
-    return x;
-  }
-
-  // The trace of A^-1, from the band of the inverse by the Takahashi recurrence
-  // Z = D^-1 L^-1 + (I - L') Z, from the last row up: Z(i, j) for j in (i, i + P] needs only
-  // Z within the band of rows below i. Linear time.
-  double inverse_trace() {
-    // Z(i, j) for i <= j <= i + P at z_[i (P + 1) + j - i].
-    auto zat = [this](int i, int j) -> double& {
-      if (i > j) std::swap(i, j);
-      return z_[static_cast<std::ptrdiff_t>(i) * (P + 1) + (j - i)];
-    };
-    double trace = 0;
-    for (int i = n_ - 1; i >= 0; --i) {
-      const int last = std::min(n_ - 1, i + P);
-      for (int j = last; j > i; --j) {
-        double sum = 0;
-        for (int k = i + 1; k <= last; ++k) sum -= at(k, i) * zat(k, j);
-        zat(i, j) = sum;
-      }
-      double diagonal = inverse_[i];
-      for (int k = i + 1; k <= last; ++k) diagonal -= at(k, i) * zat(k, i);
-      zat(i, i) = diagonal;
-      trace += diagonal;
-    }
-    return trace;
-  }
-
- private:
-  int n_;
-  std::vector<double>& storage_;
-  double* a_;        // the band of A, then of L and D
-  double* inverse_;  // 1 / D(i)
-  double* z_;        // the band of A^-1
-};
 
 // The coefficients of the d-th forward difference: (Delta^d z)_i = sum_a c_a z_(i+a).
 std::vector<double> difference_stencil(int order) {
@@ -145,15 +66,16 @@ Problem problem_of(int n, int order, const SmoothingBreaks& breaks) {
 
 template <int P>
 Smoothed solve_banded(std::span<const double> values, double lambda, const Problem& problem,
-                      std::vector<double>& workspace) {
-  BandLdl<P> system(problem.n, workspace);
+                      numerics::BandWorkspace& workspace) {
+  numerics::BandedSpd<P, numerics::Factor::ldl> system(problem.n, workspace);
   for (int i = 0; i < problem.n; ++i) {
     for (int o = 0; o <= std::min(P, i); ++o) system.at(i, i - o) = lambda * problem.penalty[i][o];
     system.at(i, i) += 1.0;
   }
   system.factor();
   Smoothed result;
-  result.values = system.solve(values);
+  result.values.assign(values.begin(), values.end());
+  system.solve(result.values);
   result.lambda = lambda;
   result.order = P;
   result.dof = system.inverse_trace();
@@ -161,7 +83,7 @@ Smoothed solve_banded(std::span<const double> values, double lambda, const Probl
 }
 
 Smoothed solve(std::span<const double> values, double lambda, const Problem& problem,
-               std::vector<double>& workspace) {
+               numerics::BandWorkspace& workspace) {
   switch (problem.order) {
     case 1:
       return solve_banded<1>(values, lambda, problem, workspace);
@@ -184,7 +106,7 @@ Smoothed whittaker_smooth(std::span<const double> values, double lambda, int ord
                           const SmoothingBreaks& breaks) {
   const int n = static_cast<int>(values.size());
   if (n == 0) return {};
-  std::vector<double> workspace;
+  numerics::BandWorkspace workspace;
   return solve(values, std::max(lambda, 0.0), problem_of(n, order, breaks), workspace);
 }
 
@@ -196,7 +118,7 @@ Smoothed smooth_by_cp(std::span<const double> values, double noise, const Smooth
   const double variance = noise * noise;
   Smoothed best;
   double best_cp = std::numeric_limits<double>::infinity();
-  std::vector<double> workspace;
+  numerics::BandWorkspace workspace;
   for (int order : {2, 3}) {
     const Problem problem = problem_of(n, order, breaks);
     // Cp at lambda = 10^(k/4): every decade first, then the half decades either side of the
