@@ -4,24 +4,24 @@
 
 #include <cmath>
 #include <filesystem>
-#include <random>
 #include <vector>
 
 #include "keyfit/fit/paper.h"
 #include "keyfit/io/bvh.h"
+#include "keyfit/noise.h"
 #include "keyfit/rotation.h"
 
 namespace keyfit {
 namespace {
 
 void PaperSegmentCosts(benchmark::State& state, bool fast) {
-  std::mt19937_64 random(1);
-  std::normal_distribution<double> noise(0.0, 0.3);
+  GaussianNoise gaussian(1);
+  auto noise = [&gaussian] { return 0.3 * gaussian(); };
   const int length = static_cast<int>(state.range(0));
   // Four keys; the middle segment is searched, so both of its keys move in all 8 components.
   std::vector<double> values(3 * length + 1);
   for (std::size_t f = 0; f < values.size(); ++f)
-    values[f] = 10 * std::sin(static_cast<double>(f) * 0.1) + noise(random);
+    values[f] = 10 * std::sin(static_cast<double>(f) * 0.1) + noise();
   std::vector<Key> keys;
   for (int k = 0; k < 4; ++k) {
     const double slope = std::cos(k * length * 0.1);

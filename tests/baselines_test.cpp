@@ -20,6 +20,7 @@
 #include "keyfit/curve.h"
 #include "keyfit/kinematics.h"
 #include "keyfit/metrics.h"
+#include "keyfit/noise.h"
 #include "test_support.h"
 
 namespace keyfit::baselines {
@@ -32,12 +33,12 @@ std::vector<double> line(int frames, double start, double slope) {
 }
 
 std::vector<double> noisy_wave(int frames, unsigned seed) {
-  std::mt19937_64 random(seed);
-  std::normal_distribution<double> noise(0.0, 0.3);
+  GaussianNoise gaussian(seed);
+  auto noise = [&gaussian] { return 0.3 * gaussian(); };
   std::vector<double> values(static_cast<std::size_t>(frames));
   for (int f = 0; f < frames; ++f) {
     values[static_cast<std::size_t>(f)] =
-        40 * std::sin(f * 0.05) + 10 * std::cos(f * 0.23) + noise(random);
+        40 * std::sin(f * 0.05) + 10 * std::cos(f * 0.23) + noise();
   }
   return values;
 }

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <regex>
 #include <string>
 #include <string_view>
@@ -18,6 +17,7 @@
 
 #include "keyfit/fit/filters.h"
 #include "keyfit/io/bvh.h"
+#include "keyfit/noise.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 
@@ -723,13 +723,13 @@ TEST(Cli, ReduceRejectsImpossibleLowpassSettings) {
 // One joint turning through a sine with capture-like noise, at 120 fps, and 40 degrees added
 // to Zrotation at three isolated frames.
 std::string spiky_bvh() {
-  std::mt19937_64 random(3);
-  std::normal_distribution<double> noise(0.0, 0.2);
+  GaussianNoise gaussian(3);
+  auto noise = [&gaussian] { return 0.2 * gaussian(); };
   std::vector<std::vector<double>> values(3, std::vector<double>(240));
   for (int f = 0; f < 240; ++f) {
-    values[0][f] = 30 * std::sin(2 * M_PI * f / 240) + noise(random);
-    values[1][f] = 10 * std::cos(2 * M_PI * f / 200) + noise(random);
-    values[2][f] = noise(random);
+    values[0][f] = 30 * std::sin(2 * M_PI * f / 240) + noise();
+    values[1][f] = 10 * std::cos(2 * M_PI * f / 200) + noise();
+    values[2][f] = noise();
   }
   for (int f : {50, 120, 190}) values[0][f] += 40;
   using enum ChannelType;

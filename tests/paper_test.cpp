@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include "keyfit/io/bvh.h"
+#include "keyfit/noise.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 
@@ -104,10 +104,10 @@ double brute_force(std::span<const double> values, const std::vector<Key>& keys,
 }
 
 TEST(PaperMethod, DynamicProgrammeEqualsBruteForceOnThreeKeys) {
-  std::mt19937_64 random(42);
-  std::normal_distribution<double> noise(0.0, 0.3);
+  GaussianNoise gaussian(42);
+  auto noise = [&gaussian] { return 0.3 * gaussian(); };
   std::vector<double> values(25);
-  for (int f = 0; f < 25; ++f) values[f] = 3 * std::sin(f * 0.2) + noise(random);
+  for (int f = 0; f < 25; ++f) values[f] = 3 * std::sin(f * 0.2) + noise();
   const std::vector<Key> keys = {
       {0, 0.2, {6, 3}, {6, 3}}, {12, 2.0, {8, 0}, {8, 0}}, {24, -3.0, {10, -4}, {10, -4}}};
   const PaperSteps steps{1.0, 0.4, 2.0, 1.5};
@@ -159,10 +159,10 @@ TEST(PaperMethod, DynamicProgrammeEqualsBruteForceOnFourKeys) {
 }
 
 TEST(PaperMethod, QuadraticFormCostsEqualDirectCosts) {
-  std::mt19937_64 random(9);
-  std::normal_distribution<double> noise(0.0, 0.5);
+  GaussianNoise gaussian(9);
+  auto noise = [&gaussian] { return 0.5 * gaussian(); };
   std::vector<double> values(40);
-  for (int f = 0; f < 40; ++f) values[f] = 100 + 20 * std::sin(f * 0.15) + noise(random);
+  for (int f = 0; f < 40; ++f) values[f] = 100 + 20 * std::sin(f * 0.15) + noise();
   const std::vector<Key> keys = {{0, 100, {9, 25}, {9, 25}},
                                  {13, 118, {11, 1}, {11, 1}},
                                  {26, 106, {12, -27}, {12, -27}},
@@ -187,11 +187,11 @@ TEST(PaperMethod, QuadraticFormCostsEqualDirectCosts) {
 }
 
 TEST(PaperMethod, TotalErrorNeverIncreases) {
-  std::mt19937_64 random(1);
-  std::normal_distribution<double> noise(0.0, 0.4);
+  GaussianNoise gaussian(1);
+  auto noise = [&gaussian] { return 0.4 * gaussian(); };
   std::vector<double> values(300);
   for (int f = 0; f < 300; ++f) {
-    values[f] = 10 * std::sin(f * 0.05) + 4 * std::sin(f * 0.13 + 1) + noise(random);
+    values[f] = 10 * std::sin(f * 0.05) + 4 * std::sin(f * 0.13 + 1) + noise();
   }
   PaperOptions options;
   options.refine_below = 0.001;  // many iterations at each step
@@ -229,11 +229,11 @@ TEST(PaperMethod, FastPathGivesTheSameOptimumOnRealData) {
 }
 
 TEST(PaperMethod, ClipFitIsTheSameForAnyThreadCount) {
-  std::mt19937_64 random(2);
-  std::normal_distribution<double> noise(0.0, 0.2);
+  GaussianNoise gaussian(2);
+  auto noise = [&gaussian] { return 0.2 * gaussian(); };
   std::vector<std::vector<double>> values(6, std::vector<double>(150));
   for (int c = 0; c < 6; ++c) {
-    for (int f = 0; f < 150; ++f) values[c][f] = 5 * std::sin(0.04 * f * (c + 1)) + noise(random);
+    for (int f = 0; f < 150; ++f) values[c][f] = 5 * std::sin(0.04 * f * (c + 1)) + noise();
   }
   using enum ChannelType;
   const Clip clip = testing::one_joint_clip(

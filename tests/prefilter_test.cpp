@@ -8,7 +8,6 @@
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <random>
 #include <span>
 #include <string>
 #include <utility>
@@ -17,6 +16,7 @@
 #include "keyfit/fit/filters.h"
 #include "keyfit/fit/tolerance_fit.h"
 #include "keyfit/keyed_clip.h"
+#include "keyfit/noise.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 
@@ -36,8 +36,8 @@ double wrapped(double degrees) {
 // 15 Hz wiggle and a little noise on top; Zrotation climbs through 180 and Yrotation swings
 // through -180, so both are stored with 360 degree jumps.
 Clip wiggly_clip() {
-  std::mt19937_64 random(11);
-  std::normal_distribution<double> noise(0.0, 0.05);
+  GaussianNoise gaussian(11);
+  auto noise = [&gaussian] { return 0.05 * gaussian(); };
   const int frames = 240;
   std::vector<std::vector<double>> values(6, std::vector<double>(frames));
   for (int f = 0; f < frames; ++f) {
@@ -48,7 +48,7 @@ Clip wiggly_clip() {
     values[3][f] = wrapped(150 + 60 * t + 3 * std::sin(2 * kPi * 10 * t));
     values[4][f] = 30 * std::sin(2 * kPi * 0.7 * t) + std::sin(2 * kPi * 12 * t);
     values[5][f] = wrapped(-175 + 10 * std::sin(2 * kPi * t));
-    for (auto& channel : values) channel[f] += noise(random);
+    for (auto& channel : values) channel[f] += noise();
   }
   return testing::one_joint_clip(
       {x_position, y_position, z_position, z_rotation, x_rotation, y_rotation}, values, 1 / kFps);
@@ -182,14 +182,14 @@ double smooth_angle(int frame) {
 }
 
 Clip spiky_clip() {
-  std::mt19937_64 random(5);
-  std::normal_distribution<double> noise(0.0, 0.2);
+  GaussianNoise gaussian(5);
+  auto noise = [&gaussian] { return 0.2 * gaussian(); };
   const int frames = 360;
   std::vector<std::vector<double>> values(3, std::vector<double>(frames));
   for (int f = 0; f < frames; ++f) {
-    values[0][f] = smooth_angle(f) + noise(random);
-    values[1][f] = 10 * std::cos(2 * kPi * f / 300.0) + noise(random);
-    values[2][f] = 5 + 0.02 * f + noise(random);
+    values[0][f] = smooth_angle(f) + noise();
+    values[1][f] = 10 * std::cos(2 * kPi * f / 300.0) + noise();
+    values[2][f] = 5 + 0.02 * f + noise();
   }
   for (int f : kSpikeFrames) values[0][f] += 40;
   return testing::one_joint_clip({z_rotation, x_rotation, y_rotation}, values);
