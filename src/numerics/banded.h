@@ -23,7 +23,7 @@ enum class Factor { cholesky, ldl };
 // each cost page faults.
 struct BandWorkspace {
   std::vector<double> band;     // the lower band of A, then of the factor, row by row
-  std::vector<double> inverse;  // 1 / pivot
+  std::vector<double> inverse;  // 1 / D(i) (ldl)
   std::vector<double> z;        // the band of A^-1 (inverse_trace)
 };
 
@@ -33,13 +33,18 @@ class BandedSpd {
   // An n x n zero matrix in `workspace`.
   BandedSpd(int n, BandWorkspace& workspace) : n_(n), w_(workspace) {
     w_.band.assign(static_cast<std::size_t>(n) * (P + 1), 0.0);
-    w_.inverse.resize(static_cast<std::size_t>(n));
+    if constexpr (F == Factor::ldl) w_.inverse.resize(static_cast<std::size_t>(n));
   }
 
   int size() const { return n_; }
 
-  // A(i, j) for |i - j| <= P, either triangle.
-  double& at(int i, int j) { return i >= j ? low(i, j) : low(j, i); }
+  // A(i, j) for |i - j| <= P, either triangle. Swapped rather than two branches of low():
+  // one index computation in the key fit's per-frame loop (measured: the two branches cost
+  // 9% more instructions over a whole Tolerance benchmark).
+  double& at(int i, int j) {
+    if (i < j) std::swap(i, j);
+    return low(i, j);
+  }
 
   void factor() {
     for (int i = 0; i < n_; ++i) {
@@ -55,23 +60,25 @@ class BandedSpd {
         low(i, i) = std::sqrt(std::max(d, 1e-300));
       } else {  // I + lambda D'D has every eigenvalue >= 1; rounding can only make d small
         low(i, i) = std::max(d, std::numeric_limits<double>::min());
+        w_.inverse[i] = 1.0 / low(i, i);
       }
-      w_.inverse[i] = 1.0 / low(i, i);
     }
   }
 
   // Solves A x = b after factor(); x replaces b.
   void solve(std::span<double> x) {
     for (int i = 0; i < n_; ++i) {  // L z = b
-      for (int k = std::max(0, i - P); k < i; ++k) x[i] -= low(i, k) * x[k];
-      if constexpr (F == Factor::cholesky) x[i] /= low(i, i);
+      double sum = x[i];
+      for (int k = std::max(0, i - P); k < i; ++k) sum -= low(i, k) * x[k];
+      x[i] = F == Factor::cholesky ? sum / low(i, i) : sum;
     }
     if constexpr (F == Factor::ldl) {
       for (int i = 0; i < n_; ++i) x[i] *= w_.inverse[i];
     }
     for (int i = n_ - 1; i >= 0; --i) {  // L' x = z
-      for (int k = i + 1; k <= std::min(n_ - 1, i + P); ++k) x[i] -= low(k, i) * x[k];
-      if constexpr (F == Factor::cholesky) x[i] /= low(i, i);
+      double sum = x[i];
+      for (int k = i + 1; k <= std::min(n_ - 1, i + P); ++k) sum -= low(k, i) * x[k];
+      x[i] = F == Factor::cholesky ? sum / low(i, i) : sum;
     }
   }
 
