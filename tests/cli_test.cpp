@@ -663,11 +663,6 @@ TEST(Cli, ReduceSummaryUsageErrors) {
   const fs::path input = dir / "good.bvh";
   write_file(input, kGoodBvh);
   const std::string keys = (dir / "k.json").string();
-  const RunResult txt =
-      run_keyfit({"reduce", input.string(), "-o", keys, "--summary", (dir / "s.txt").string()});
-  EXPECT_EQ(txt.exit_code, 2);
-  EXPECT_NE(txt.err.find("--summary writes JSON: expected a .json file, got "), std::string::npos)
-      << txt.err;
   expect_usage_error({"reduce", input.string(), "-o", keys, "--summary", keys});
   expect_usage_error({"reduce", input.string(), "-o", keys, "--summary", input.string()});
   expect_usage_error({"reduce", input.string(), "-o", keys, "--summary"});

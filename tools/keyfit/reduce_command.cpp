@@ -41,14 +41,6 @@ const CLI::Option* first_given(const std::vector<const CLI::Option*>& given) {
   return nullptr;
 }
 
-// The lower-case extension of a path, with its dot: ".json".
-std::string extension_of(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension;
-}
-
 // The settings the command line gave; the option checks admit only these names.
 ReduceSettings settings_of(const ReduceOptions& options) {
   ReduceSettings settings = options.settings;
@@ -165,11 +157,6 @@ int run_reduce(ReduceOptions options) {
   }
   if (options.lowpass_order->count() > 0 && options.lowpass->count() == 0) {
     return report_usage_error("--lowpass-order needs --lowpass HZ", "reduce");
-  }
-  if (!options.summary.empty() && extension_of(options.summary) != ".json") {
-    return report_usage_error(
-        fmt::format("--summary writes JSON: expected a .json file, got {}", options.summary),
-        "reduce");
   }
   std::vector<const FormatDescriptor*> formats;
   for (const std::string& output : options.outputs) {
