@@ -1,10 +1,11 @@
-// The last step of the default method with the automatic tolerance: the keys' curves fitted to
-// a smoothed estimate of the motion instead of the noisy data.
+// The estimate refinement stage of a group's fit, the last with the automatic tolerance: the
+// keys' curves fitted to a smoothed estimate of the motion instead of the noisy data. Takes
+// the track of the keys chosen against the data (with its jumps); gives it refined.
 #pragma once
 
 #include <span>
 
-#include "fit/key_selection.h"
+#include "fit/key_track.h"
 
 namespace keyfit::fit {
 
@@ -25,7 +26,7 @@ namespace keyfit::fit {
 //   cmu_131, 10% of the samples for joints and 44% for poses, against 5% and 11% this way).
 //   The keys chosen against the data stay; the curve is fitted to the estimate (clamped to
 //   0.9 tolerances of the data), and keys are only added where the data's bound breaks.
-void refine_to_estimate(std::span<const ChannelTarget> channels, GroupFit& fit,
+void refine_to_estimate(std::span<const ChannelTarget> channels, KeyTrack& fit,
                         const SelectionOptions& options);
 
 }  // namespace keyfit::fit

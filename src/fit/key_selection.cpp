@@ -5,10 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "fit/estimate_refinement.h"
 #include "fit/key_edits.h"
-#include "fit/still_spans.h"
-#include "keyfit/fit/signal.h"
 
 namespace keyfit::fit {
 namespace {
@@ -125,14 +122,14 @@ std::vector<int> lowest_cp_frames(std::span<const ChannelTarget> channels,
                                   const std::vector<int>& mandatory, const auto& is_hold_segment) {
   double lowest = std::numeric_limits<double>::infinity();
   std::vector<int> best;
-  for (double spacing : {4.0, 6.0, 8.0, 11.0, 16.0, 22.0, 32.0, 45.0, 64.0}) {
-    GroupFit trial = zero_fit(evenly_spaced(mandatory, spacing, is_hold_segment), channels.size());
-    const int n = trial.layout.key_count();
-    refit(channels, trial, 0, n - 1, false);
+  for (double spacing : kTuning.cp_spacings) {
+    KeyTrack trial(evenly_spaced(mandatory, spacing, is_hold_segment), channels.size());
+    const int n = trial.key_count();
+    trial.refit(channels, 0, n - 1, false);
     const double cp = scaled_residual(channels, trial) + 4.0 * n * noisy_channels(channels);
     if (cp < lowest) {
       lowest = cp;
-      best = std::move(trial.layout.frames);
+      best = trial.layout().frames;
     }
   }
   return best;
@@ -159,172 +156,49 @@ std::vector<int> greedy_frames(std::span<const ChannelTarget> channels,
   return frames;
 }
 
-GroupFit fit_group_with_holds(std::span<const ChannelTarget> channels, int frame_count,
-                              const SelectionOptions& options,
-                              const std::vector<std::array<int, 2>>& spans) {
-  if (frame_count == 1) {
-    GroupFit fit = zero_fit({0}, channels.size());
-    refit(channels, fit, 0, 0, false);
-    return fit;
-  }
-
-  // Keys the data asks for: the ends, both sides of every jump, the ends of holds, corners.
-  std::vector<int> mandatory = {0, frame_count - 1};
-  for (const ChannelTarget& channel : channels) {
-    for (int jump : find_jumps(channel.data, 4.0, channel.jitter, 2 * channel.tolerance)) {
-      mandatory.push_back(jump);
-      mandatory.push_back(jump + 1);
-    }
-  }
-  for (const auto& span : spans) {
-    mandatory.push_back(span[0]);
-    mandatory.push_back(span[1]);
-  }
-  // Corners of each channel (outside holds, whose keys are flat anyway): a key there, with
-  // separate in and out slopes for that channel only.
-  std::vector<std::vector<int>> corners(channels.size());
-  if (options.corner_window > 0) {
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-      for (int frame : find_corners(channels[c].data, channels[c].jitter, channels[c].tolerance,
-                                    options.corner_window)) {
-        const bool in_hold = std::any_of(spans.begin(), spans.end(), [&](const auto& span) {
-          return span[0] <= frame && frame <= span[1];
-        });
-        if (in_hold) continue;
-        corners[c].push_back(frame);
-        mandatory.push_back(frame);
-      }
-    }
-  }
-  std::sort(mandatory.begin(), mandatory.end());
-  mandatory.erase(std::unique(mandatory.begin(), mandatory.end()), mandatory.end());
-  auto is_hold_segment = [&](int a, int b) {
-    return std::any_of(spans.begin(), spans.end(),
-                       [&](const auto& span) { return span[0] == a && span[1] == b; });
-  };
-
-  const bool statistical = options.key_penalty > 0 && noisy_channels(channels) > 0;
-  const double removal_penalty = statistical ? options.key_penalty * noisy_channels(channels) : 0.0;
-  GroupFit fit = zero_fit(
-      statistical ? lowest_cp_frames(channels, mandatory, is_hold_segment)
-                  : greedy_frames(channels, mandatory, options.greedy_margin, is_hold_segment),
-      channels.size());
-  KeyLayout& layout = fit.layout;
-  for (std::size_t c = 0; c < channels.size(); ++c) {
-    for (int frame : corners[c]) {
-      const auto at = std::lower_bound(layout.frames.begin(), layout.frames.end(), frame);
-      fit.values[c].corner[at - layout.frames.begin()] = 1;
-    }
-  }
-  for (const auto& span : spans) {
-    const int a =
-        static_cast<int>(std::lower_bound(layout.frames.begin(), layout.frames.end(), span[0]) -
-                         layout.frames.begin());
-    const int b = a + 1;
-    fit.hold[a] = fit.hold[b] = 1;
-    fit.still[a] = 1;
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-      const auto data = channels[c].data.subspan(span[0], span[1] - span[0] + 1);
-      // The mean, moved as little as needed to keep every sample within the tolerance (the
-      // span's range is at most 1.8 tolerances, so there is room).
-      const auto [lo, hi] = std::minmax_element(data.begin(), data.end());
-      double mean = 0;
-      for (double x : data) mean += x;
-      mean /= static_cast<double>(data.size());
-      const double tolerance = channels[c].tolerance;
-      fit.values[c].value[a] = fit.values[c].value[b] =
-          std::clamp(mean, std::min(*hi - tolerance, 0.5 * (*lo + *hi)),
-                     std::max(*lo + tolerance, 0.5 * (*lo + *hi)));
-    }
-  }
-  refit(channels, fit, 0, layout.key_count() - 1, false);
-  insert_until_within(channels, fit);
-
-  // Remove keys where a local refit keeps the bound, in passes until none goes. When the keys
-  // are refined against the estimate after (refine_to_estimate, which removes keys itself),
-  // one pass is enough: on cmu_131 with known noise, four end within 0.1% in error and keys,
-  // at twice the cost.
-  const int passes = statistical && options.estimate_band > 0 ? 1 : 4;
-  for (int pass = 0; pass < passes; ++pass) {
-    if (!removal_pass(channels, fit, mandatory, options, removal_penalty)) break;
-  }
-  // A last global refit lowers the squared error; it is kept only if the bound still holds.
-  GroupFit global = fit;
-  refit(channels, global, 0, layout.key_count() - 1, false);
-  if (worst_ratio(channels, global, 0, layout.key_count() - 1) <= 1.0) fit = std::move(global);
-  limit_overshoot(channels, fit);
-  fit.mandatory = std::move(mandatory);
-  return fit;
-}
-
-// Keys chosen against the data (fit_group without the estimate refinement).
-GroupFit select_keys(std::span<const ChannelTarget> channels, int frame_count,
-                     const SelectionOptions& options,
-                     const std::vector<std::array<int, 2>>* still_regions) {
-  auto spans = still_spans(channels, frame_count, options.min_hold_frames, options.mean_window);
-  if (still_regions) {
-    // Only the parts of the group's still spans where the wider set of channels is still too.
-    std::vector<std::array<int, 2>> within;
-    for (const auto& span : spans) {
-      for (const auto& region : *still_regions) {
-        const int first = std::max(span[0], region[0]);
-        const int last = std::min(span[1], region[1]);
-        if (last - first + 1 >= options.min_hold_frames) within.push_back({first, last});
-      }
-    }
-    spans = std::move(within);
-  }
-  if (options.key_penalty <= 0 || spans.empty()) {
-    return fit_group_with_holds(channels, frame_count, options, spans);
-  }
-  // With noise-driven keys a hold is model selection too: it is kept when the curve fitted
-  // without holds explains its span better than the hold's mean by no more than the penalty
-  // of the keys that curve spends inside it, plus one for the freedom of its segment's shape
-  // (in noise variances, per noisy channel). Slow motion hiding in the noise then stays motion
-  // where the free curve needs it. Measured with known noise: a still span under 0.5 deg
-  // noise stays exactly flat over 93% of its frames (at 4 plus 2 per key: 56%, with cmu_131's
-  // slow motion flattened less).
-  const GroupFit free = fit_group_with_holds(channels, frame_count, options, {});
-  const KeyLayout& layout = free.layout;
-  std::vector<double> curve(frame_count);
-  std::vector<double> scaled_gain(spans.size(), 0.0);  // hold's residual minus the free curve's
-  for (std::size_t c = 0; c < channels.size(); ++c) {
-    evaluate_layout(layout, free.values[c], 0, layout.key_count() - 1, curve);
-    for (std::size_t i = 0; i < spans.size(); ++i) {
-      const auto data = channels[c].data.subspan(spans[i][0], spans[i][1] - spans[i][0] + 1);
-      double mean = 0;
-      for (double x : data) mean += x;
-      mean /= static_cast<double>(data.size());
-      double gain = 0;
-      for (int f = spans[i][0]; f <= spans[i][1]; ++f) {
-        const double x = channels[c].data[f];
-        gain += (x - mean) * (x - mean) - (x - curve[f]) * (x - curve[f]);
-      }
-      scaled_gain[i] += gain * noise_weight(channels[c]);
-    }
-  }
-  std::vector<std::array<int, 2>> kept;
-  for (std::size_t i = 0; i < spans.size(); ++i) {
-    const auto first = std::upper_bound(layout.frames.begin(), layout.frames.end(), spans[i][0]);
-    const auto last = std::lower_bound(layout.frames.begin(), layout.frames.end(), spans[i][1]);
-    const double inner_keys = static_cast<double>(std::max<std::ptrdiff_t>(0, last - first));
-    const double allowed = options.key_penalty * noisy_channels(channels) * (1.0 + inner_keys);
-    if (scaled_gain[i] <= allowed) kept.push_back(spans[i]);
-  }
-  if (kept.empty()) return free;
-  return fit_group_with_holds(channels, frame_count, options, kept);
+// The mean of a hold's samples, moved as little as needed to keep every sample within the
+// tolerance (the span's range is at most 1.8 tolerances, so there is room).
+double hold_value(const ChannelTarget& channel, const std::array<int, 2>& span) {
+  const auto data = channel.data.subspan(span[0], span[1] - span[0] + 1);
+  const auto [lo, hi] = std::minmax_element(data.begin(), data.end());
+  double mean = 0;
+  for (double x : data) mean += x;
+  mean /= static_cast<double>(data.size());
+  const double tolerance = channel.tolerance;
+  return std::clamp(mean, std::min(*hi - tolerance, 0.5 * (*lo + *hi)),
+                    std::max(*lo + tolerance, 0.5 * (*lo + *hi)));
 }
 
 }  // namespace
 
-GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
-                   const SelectionOptions& options,
-                   const std::vector<std::array<int, 2>>* still_regions) {
-  GroupFit fit = select_keys(channels, frame_count, options, still_regions);
-  if (options.estimate_band > 0 && options.key_penalty > 0 && noisy_channels(channels) > 0 &&
-      frame_count > 1) {
-    refine_to_estimate(channels, fit, options);
+KeyTrack initial_layout(std::span<const ChannelTarget> channels, MandatoryKeys mandatory,
+                        const std::vector<std::array<int, 2>>& spans,
+                        const SelectionOptions& options, bool statistical) {
+  auto is_hold_segment = [&](int a, int b) {
+    return std::any_of(spans.begin(), spans.end(),
+                       [&](const auto& span) { return span[0] == a && span[1] == b; });
+  };
+  const std::vector<int>& frames = mandatory.frames;
+  KeyTrack fit(statistical
+                   ? lowest_cp_frames(channels, frames, is_hold_segment)
+                   : greedy_frames(channels, frames, options.greedy_margin, is_hold_segment),
+               channels.size());
+  const std::vector<int>& keys = fit.layout().frames;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    for (int frame : mandatory.corners[c]) {
+      const auto at = std::lower_bound(keys.begin(), keys.end(), frame);
+      fit.values(c).corner[at - keys.begin()] = 1;
+    }
   }
+  for (const auto& span : spans) {
+    const int a =
+        static_cast<int>(std::lower_bound(keys.begin(), keys.end(), span[0]) - keys.begin());
+    fit.set_hold(a);
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      fit.values(c).value[a] = fit.values(c).value[a + 1] = hold_value(channels[c], span);
+    }
+  }
+  fit.set_mandatory(std::move(mandatory.frames), std::move(mandatory.jumps));
   return fit;
 }
 

@@ -1,71 +1,24 @@
-// Choosing key frames for a group of channels that share them (one channel, a joint's
-// channels, or a whole pose), so that every channel stays within its tolerance at every
-// frame with as few keys as possible.
+// The initial layout stage of a group's fit: key frames for a group of channels that share
+// them (one channel, a joint's channels, or a whole pose), before insertion and removal.
 #pragma once
 
 #include <array>
 #include <span>
 #include <vector>
 
-#include "fit/hermite_lsq.h"
+#include "fit/channel_target.h"
+#include "fit/key_track.h"
+#include "fit/mandatory_keys.h"
 
 namespace keyfit::fit {
 
-struct ChannelTarget {
-  std::span<const double> data;     // the samples to stay close to
-  double tolerance = 0.0;           // largest allowed difference, in the channel's unit
-  double jitter = 0.0;              // estimated noise deviation
-  std::vector<double> slope_prior;  // per frame, value per frame
-  // The tolerance is a multiple of the jitter (automatic, above its floor): the residual can be
-  // told from noise, which the noise-driven tests (SelectionOptions::key_penalty) need.
-  bool noisy = false;
-  // The narrowest band of the estimate refinement (SelectionOptions::estimate_band), in the
-  // channel's unit: detail of the estimate finer than this is not worth a key.
-  double band_floor = 0.0;
-  // When not empty, the bound is measured against these samples instead of `data`, which the
-  // curve is then only fitted to (an estimate of the motion standing in for the samples).
-  std::span<const double> bound_data;
-};
-
-struct SelectionOptions {
-  // Free time handles are refined after the keys are chosen (weighted curves).
-  bool weighted = true;
-  // The greedy pass accepts a segment whose free-ended fit stays within this share of the
-  // tolerance; the coupling of neighbouring segments is repaired after. Measured on the
-  // shared captures, margins 0.8, 1.0 and 1.3 end within 1% of each other in keys. Default 1.
-  double greedy_margin = 1.0;
-  // Still spans at least this long become holds: two keys of equal value and zero slope.
-  int min_hold_frames = 8;
-  // Half window of the corner detector (find_corners), in frames; 0 = no corner keys.
-  int corner_window = 8;
-  // Still-span tests compare residual means over windows of this many frames.
-  int mean_window = 9;
-  // When positive, the selection is statistical (with noisy channels): the keys start evenly
-  // spaced at the spacing of lowest Mallows' Cp, a key stays only where it explains more than
-  // this many noise variances per noisy channel, and a hold only where the curve fitted
-  // without holds does not beat it by more than that per key it spends inside. 0 = off.
-  double key_penalty = 0.0;
-  // When positive (with key_penalty), the keys are then refitted to an estimate of the motion
-  // without its noise instead of the noisy data: each noisy channel smoothed by smooth_by_cp
-  // (smoothing.h) and followed to within this many of the estimate's standard errors
-  // (noise x sqrt(dof / frames)), never closer than the channel's band_floor, always within
-  // the tolerance of the data. 0 = off. Default 0.
-  double estimate_band = 0.0;
-};
-
-struct GroupFit {
-  KeyLayout layout;
-  std::vector<KeyValues> values;      // per channel of the group
-  std::vector<unsigned char> hold;    // per key: ends a still span of every channel
-  std::vector<unsigned char> still;   // per segment: a still span (a hold) of every channel
-  std::vector<unsigned char> pinned;  // per key: slopes limited next to a hold, kept in refits
-  std::vector<int> mandatory;         // frames that must stay keys: ends, jumps, holds, corners
-};
-
-// `still_regions`, when given, limits holds to those frames: the spans where a wider set of
-// channels (the joint's, for a channel) is still (still_spans with `loose`).
-GroupFit fit_group(std::span<const ChannelTarget> channels, int frame_count,
-                   const SelectionOptions& options,
-                   const std::vector<std::array<int, 2>>* still_regions = nullptr);
+// Takes the mandatory keys and holds (`spans`); gives a track with a key at every mandatory
+// frame and more between them, corners flagged, holds set to their span's value, the rest of
+// the values zero (not yet fitted). `statistical` (noise-driven keys): keys evenly spaced at the
+// spacing of lowest Mallows' Cp; otherwise greedy, each segment as long as a free-ended fit
+// within options.greedy_margin tolerances allows.
+KeyTrack initial_layout(std::span<const ChannelTarget> channels, MandatoryKeys mandatory,
+                        const std::vector<std::array<int, 2>>& spans,
+                        const SelectionOptions& options, bool statistical);
 
 }  // namespace keyfit::fit

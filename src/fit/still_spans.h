@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "fit/key_selection.h"
+#include "fit/channel_target.h"
 
 namespace keyfit::fit {
 

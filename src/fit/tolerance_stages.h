@@ -1,0 +1,57 @@
+// The clip-level stages of the default method (reduce_to_tolerance, tolerance_fit.h) and the
+// state they share. Each stage takes the state as the stages before it left it and adds its
+// part; the group-level stages (holds, mandatory keys, initial layout, insertion and removal,
+// estimate refinement) run inside fit_groups, one KeyTrack per group (group_fit.h).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "fit/channel_target.h"
+#include "fit/key_track.h"
+#include "fit/tolerance_fit.h"
+
+namespace keyfit::fit {
+
+struct ClipFitState {
+  explicit ClipFitState(const ReduceSettings& s) : settings(s) {}
+
+  const ReduceSettings& settings;
+  ToleranceFit result;  // target, keys and per-channel reports, filled in by the stages
+  // Per channel (of result.target).
+  std::vector<double> tolerance;
+  std::vector<unsigned char> noisy;  // the tolerance is automatic, from the jitter
+  std::vector<std::vector<double>> slope_prior;
+  // The groups of channels that share key times, their options and their tracks.
+  std::vector<std::vector<int>> groups;
+  SelectionOptions selection;
+  std::vector<KeyTrack> tracks;
+  // Per joint, where all its channels are still (only with joint_holds); per channel, its joint.
+  bool joint_holds = false;
+  std::vector<std::vector<std::array<int, 2>>> joint_still;
+  std::vector<int> joint_of;
+};
+
+// Prepare (clip_prepare.cpp): takes the clip; gives result.target (despiked and filtered as
+// asked), each channel's jitter (of the input after despiking) and despike count.
+Status prepare(const Clip& clip, ClipFitState& state);
+
+// Tolerances (clip_prepare.cpp): takes the target; gives each channel's tolerance (the user's,
+// a multiple of its jitter, or its share of the joint tolerance), noisy flag and slope prior.
+void set_tolerances(ClipFitState& state);
+
+// Key selection (clip_groups.cpp): takes the tolerances; gives the groups, their selection
+// options and, per group, a KeyTrack from fit_group; result.keyed holds their keys.
+void select_group_keys(ClipFitState& state);
+// Refits the groups `which` with the current tolerances and rewrites result.keyed.
+void refit_groups(ClipFitState& state, const std::vector<int>& which);
+
+// Joint tightening (joint_tightening.cpp), with a joint tolerance: takes the keys; tightens the
+// channels above every joint still too far off and refits their groups until every joint is
+// within the bound (or Tuning::joint_rounds rounds); gives result.max_joint_error.
+void tighten_joints(ClipFitState& state);
+
+// Measurement (tolerance_fit.cpp): takes the keys; gives each channel's max error and tolerance.
+void measure_channels(ClipFitState& state);
+
+}  // namespace keyfit::fit
