@@ -276,19 +276,19 @@ TEST(Prefilter, RejectsImpossibleLowpassSettings) {
   const std::string nyquist =
       "Butterworth cutoff must be above 0 Hz and below the Nyquist frequency ";
   const std::vector<Case> cases = {
-      {&at120, 0.0, 4, "the low-pass cutoff must be a positive number, got 0"},
-      {&at120, -1.0, 4, "the low-pass cutoff must be a positive number, got -1"},
+      {&at120, 0.0, 4, "prefilter.lowpass_hz must be a positive number of Hz, got 0"},
+      {&at120, -1.0, 4, "prefilter.lowpass_hz must be a positive number of Hz, got -1"},
       {&at120, std::numeric_limits<double>::quiet_NaN(), 4,
-       "the low-pass cutoff must be a positive number, got nan"},
+       "prefilter.lowpass_hz must be a positive number of Hz, got nan"},
       {&at120, std::numeric_limits<double>::infinity(), 4,
-       "the low-pass cutoff must be a positive number, got inf"},
+       "prefilter.lowpass_hz must be a positive number of Hz, got inf"},
       {&at120, 60.0, 4, nyquist + "60 Hz (half the sample rate 120 Hz), got 60 Hz"},
       {&at120, 100.0, 4, nyquist + "60 Hz (half the sample rate 120 Hz), got 100 Hz"},
       {&at30, 15.0, 4, nyquist + "15 Hz (half the sample rate 30 Hz), got 15 Hz"},
-      {&at120, 6.0, 0, "the low-pass order must be 1 to 8, got 0"},
-      {&at120, 6.0, 9, "the low-pass order must be 1 to 8, got 9"},
+      {&at120, 6.0, 0, "prefilter.lowpass_order must be 1 to 8, got 0"},
+      {&at120, 6.0, 9, "prefilter.lowpass_order must be 1 to 8, got 9"},
       // The order is checked even when no low-pass is asked for.
-      {&at120, std::nullopt, 9, "the low-pass order must be 1 to 8, got 9"},
+      {&at120, std::nullopt, 9, "prefilter.lowpass_order must be 1 to 8, got 9"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.message);
