@@ -16,31 +16,15 @@
 // holds, so it always does.
 #pragma once
 
-#include <vector>
-
-#include "keyfit/clip.h"
-#include "keyfit/keyed_clip.h"
+#include "fit/tolerance_report.h"
 #include "keyfit/settings.h"
 
 namespace keyfit {
 
-struct ToleranceChannelReport {
-  double tolerance = 0.0;  // the bound used, in the channel's unit
-  double jitter = 0.0;     // estimated noise deviation of the input
-  double max_error = 0.0;  // achieved, against `target`, in the channel's unit
-  int despiked = 0;        // samples replaced as spikes
-};
-
-struct ToleranceFit {
-  KeyedClip keyed;
-  Clip target;  // what the curves were fitted to: unwrapped, despiked and filtered as asked
-  std::vector<ToleranceChannelReport> channels;
-  double max_joint_error = 0.0;  // world-space, when joint_tolerance is set
-};
-
 // The default method on `clip`, with rotations unwrapped (unwrap_rotations) as reduce() does,
 // under settings.bounds, keys, curve, prefilter, automatic and threads (the rest is the
-// paper's). Most callers want reduce() (reduce.h), which also unwraps and measures.
+// paper's). Most callers want reduce() (reduce.h), which also unwraps and measures. The
+// stages it runs are in tolerance_stages.h.
 Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ReduceSettings& settings);
 
 }  // namespace keyfit

@@ -9,7 +9,8 @@
 
 #include "fit/channel_target.h"
 #include "fit/key_track.h"
-#include "fit/tolerance_fit.h"
+#include "fit/tolerance_report.h"
+#include "keyfit/settings.h"
 
 namespace keyfit::fit {
 
