@@ -42,19 +42,18 @@ Result<Reduction> run_method(const Clip& unwrapped, const ReduceSettings& settin
   return reduction;
 }
 
-void add_to(KindFigures& kind, const ChannelFigures& channel, int frames, double& squares) {
+void add_to(KindFigures& kind, const ChannelFigures& channel, int frames) {
   ++kind.channels;
   kind.keys += channel.keys;
   kind.samples += frames;
   kind.max = std::max(kind.max, channel.max);
-  squares += channel.rms * channel.rms * frames;
 }
 
 // Per channel and per kind, from the curves sampled at every frame.
 void measure_channels(const Clip& fitted, Reduction& reduction) {
   const Clip& target = reduction.target;
   const ClipError error = clip_error(target, fitted);
-  double squares[3] = {0, 0, 0};  // translation, rotation, all
+  double squares = 0;  // over all channels; the kinds' come from clip_error
   for (int c = 0; c < target.channel_count(); ++c) {
     ChannelFigures& figures = reduction.channels[c];
     const ChannelRef ref = target.channel_ref(c);
@@ -66,9 +65,9 @@ void measure_channels(const Clip& fitted, Reduction& reduction) {
     figures.max = error.channels[c].max;
     figures.max_frame = error.channels[c].max_frame;
     const bool rotation = figures.kind == ChannelKind::rotation;
-    add_to(rotation ? reduction.rotation : reduction.translation, figures, target.frame_count,
-           squares[rotation ? 1 : 0]);
-    add_to(reduction.total, figures, target.frame_count, squares[2]);
+    add_to(rotation ? reduction.rotation : reduction.translation, figures, target.frame_count);
+    add_to(reduction.total, figures, target.frame_count);
+    squares += figures.rms * figures.rms * target.frame_count;
     reduction.despiked += figures.despiked;
     reduction.initial_keys += figures.initial_keys;
     reduction.max_iterations = std::max(reduction.max_iterations, figures.iterations);
@@ -78,7 +77,7 @@ void measure_channels(const Clip& fitted, Reduction& reduction) {
   reduction.translation.rms = error.translation.rms;
   reduction.rotation.rms = error.rotation.rms;
   if (reduction.total.samples > 0) {
-    reduction.total.rms = std::sqrt(squares[2] / static_cast<double>(reduction.total.samples));
+    reduction.total.rms = std::sqrt(squares / static_cast<double>(reduction.total.samples));
   }
   if (!reduction.channels.empty()) {
     reduction.mean_iterations /= static_cast<double>(reduction.channels.size());

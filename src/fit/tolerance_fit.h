@@ -23,8 +23,8 @@ namespace keyfit {
 
 // The default method on `clip`, with rotations unwrapped (unwrap_rotations) as reduce() does,
 // under settings.bounds, keys, curve, prefilter, automatic and threads (the rest is the
-// paper's). Most callers want reduce() (reduce.h), which also unwraps and measures. The
-// stages it runs are in tolerance_stages.h.
+// paper's); `settings` must pass validate(). Most callers want reduce() (reduce.h), which
+// validates, unwraps and measures. The stages it runs are in tolerance_stages.h.
 Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ReduceSettings& settings);
 
 }  // namespace keyfit

@@ -1,5 +1,5 @@
 // What the default method gives (reduce_to_tolerance, tolerance_fit.h): the keys, the data
-// they were fitted to, and per channel the bound used and what it achieved.
+// they were fitted to, and per channel the bound used (reduce() measures what it achieved).
 #pragma once
 
 #include <vector>
@@ -12,7 +12,6 @@ namespace keyfit {
 struct ToleranceChannelReport {
   double tolerance = 0.0;  // the bound used, in the channel's unit
   double jitter = 0.0;     // estimated noise deviation of the input
-  double max_error = 0.0;  // achieved, against `target`, in the channel's unit
   int despiked = 0;        // samples replaced as spikes
 };
 
@@ -20,7 +19,7 @@ struct ToleranceFit {
   KeyedClip keyed;
   Clip target;  // what the curves were fitted to: unwrapped, despiked and filtered as asked
   std::vector<ToleranceChannelReport> channels;
-  double max_joint_error = 0.0;  // world-space, when joint_tolerance is set
+  double max_joint_error = 0.0;  // world-space, as joint tightening last measured it
 };
 
 }  // namespace keyfit

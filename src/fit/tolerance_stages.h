@@ -52,7 +52,7 @@ void refit_groups(ClipFitState& state, const std::vector<int>& which);
 // within the bound (or Tuning::joint_rounds rounds); gives result.max_joint_error.
 void tighten_joints(ClipFitState& state);
 
-// Measurement (tolerance_fit.cpp): takes the keys; gives each channel's max error and tolerance.
-void measure_channels(ClipFitState& state);
+// Report (tolerance_fit.cpp): gives each channel's tolerance; reduce() measures the errors.
+void report_tolerances(ClipFitState& state);
 
 }  // namespace keyfit::fit
