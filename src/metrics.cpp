@@ -1,7 +1,9 @@
 #include "keyfit/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "keyfit/kinematics.h"
 #include "keyfit/rotation.h"
 
 namespace keyfit {
@@ -45,6 +47,34 @@ ClipError clip_error(const Clip& data, const Clip& fitted) {
 
 ClipError keyed_error(const Clip& data, const KeyedClip& keyed) {
   return clip_error(data, sample_keyed_clip(keyed));
+}
+
+std::vector<JointError> joint_errors(const Clip& data, const Clip& fitted) {
+  const std::size_t joints = data.skeleton.joints.size();
+  std::vector<JointError> errors(joints);
+  std::vector<double> squares(joints, 0.0);
+  std::vector<double> values_a;
+  std::vector<double> values_b;
+  std::vector<Eigen::Vector3d> world_a;
+  std::vector<Eigen::Vector3d> world_b;
+  for (int f = 0; f < data.frame_count && joints > 0; ++f) {
+    gather_frame(data, f, values_a);
+    gather_frame(fitted, f, values_b);
+    joint_positions(data.skeleton, values_a, world_a);
+    joint_positions(fitted.skeleton, values_b, world_b);
+    for (std::size_t j = 0; j < joints; ++j) {
+      const double distance = (world_a[j] - world_b[j]).norm();
+      squares[j] += distance * distance;
+      if (distance > errors[j].max) {
+        errors[j].max = distance;
+        errors[j].max_frame = f;
+      }
+    }
+  }
+  for (std::size_t j = 0; j < joints; ++j) {
+    errors[j].rms = std::sqrt(squares[j] / std::max(data.frame_count, 1));
+  }
+  return errors;
 }
 
 }  // namespace keyfit

@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "fit/tolerance_fit.h"
-#include "keyfit/kinematics.h"
 #include "keyfit/metrics.h"
 #include "keyfit/rotation.h"
 
@@ -86,33 +85,11 @@ void measure_channels(const Clip& fitted, Reduction& reduction) {
 
 // World-space position error of every joint over every frame.
 void measure_joints(const Clip& fitted, Reduction& reduction) {
-  const Clip& target = reduction.target;
-  const std::size_t joints = target.skeleton.joints.size();
-  reduction.joints.assign(joints, {});
-  std::vector<double> squares(joints, 0.0);
-  std::vector<double> values_a;
-  std::vector<double> values_b;
-  std::vector<Eigen::Vector3d> world_a;
-  std::vector<Eigen::Vector3d> world_b;
-  for (int f = 0; f < target.frame_count && joints > 0; ++f) {
-    gather_frame(target, f, values_a);
-    gather_frame(fitted, f, values_b);
-    joint_positions(target.skeleton, values_a, world_a);
-    joint_positions(fitted.skeleton, values_b, world_b);
-    for (std::size_t j = 0; j < joints; ++j) {
-      const double distance = (world_a[j] - world_b[j]).norm();
-      squares[j] += distance * distance;
-      JointFigures& figures = reduction.joints[j];
-      if (distance > figures.max) {
-        figures.max = distance;
-        figures.max_frame = f;
-      }
-    }
-  }
-  for (std::size_t j = 0; j < joints; ++j) {
-    reduction.joints[j].joint = static_cast<int>(j);
-    reduction.joints[j].rms = std::sqrt(squares[j] / std::max(target.frame_count, 1));
-    reduction.max_joint_error = std::max(reduction.max_joint_error, reduction.joints[j].max);
+  const std::vector<JointError> errors = joint_errors(reduction.target, fitted);
+  reduction.joints.assign(errors.size(), {});
+  for (std::size_t j = 0; j < errors.size(); ++j) {
+    reduction.joints[j] = {static_cast<int>(j), errors[j].rms, errors[j].max, errors[j].max_frame};
+    reduction.max_joint_error = std::max(reduction.max_joint_error, errors[j].max);
   }
 }
 

@@ -36,4 +36,14 @@ ClipError clip_error(const Clip& data, const Clip& fitted);
 // The keyed curves sampled at every frame of `data` and compared with it.
 ClipError keyed_error(const Clip& data, const KeyedClip& keyed);
 
+// World-space position error of one joint (end sites included), in length units: the distance
+// between where forward kinematics puts it from the data and from the fitted clip.
+struct JointError {
+  double max = 0.0;
+  double rms = 0.0;
+  int max_frame = 0;  // a frame where `max` occurs
+};
+// Per joint of data's skeleton, over every frame; `fitted` as for clip_error.
+std::vector<JointError> joint_errors(const Clip& data, const Clip& fitted);
+
 }  // namespace keyfit

@@ -2,39 +2,20 @@
 #include <algorithm>
 
 #include "fit/tolerance_stages.h"
-#include "keyfit/kinematics.h"
+#include "keyfit/metrics.h"
 
 namespace keyfit::fit {
 namespace {
 
-// Per joint, the largest world-space distance over all frames between the two clips.
-std::vector<double> joint_errors(const Clip& a, const Clip& b) {
-  const int joints = static_cast<int>(a.skeleton.joints.size());
-  std::vector<double> worst(joints, 0.0);
-  std::vector<double> values_a;
-  std::vector<double> values_b;
-  std::vector<Eigen::Vector3d> world_a;
-  std::vector<Eigen::Vector3d> world_b;
-  for (int f = 0; f < a.frame_count; ++f) {
-    gather_frame(a, f, values_a);
-    gather_frame(b, f, values_b);
-    joint_positions(a.skeleton, values_a, world_a);
-    joint_positions(b.skeleton, values_b, world_b);
-    for (int j = 0; j < joints; ++j)
-      worst[j] = std::max(worst[j], (world_a[j] - world_b[j]).norm());
-  }
-  return worst;
-}
-
 // Tightens the channels of every joint above one whose error is over `bound`; gives the groups
 // to refit.
-std::vector<int> tighten_above(ClipFitState& state, const std::vector<double>& errors,
+std::vector<int> tighten_above(ClipFitState& state, const std::vector<JointError>& errors,
                                const std::vector<int>& group_of, double bound) {
   const Skeleton& skeleton = state.result.target.skeleton;
   std::vector<unsigned char> refit(state.groups.size(), 0);
   for (std::size_t j = 0; j < errors.size(); ++j) {
-    if (errors[j] <= bound) continue;
-    const double factor = std::clamp(kTuning.joint_aim * bound / errors[j],
+    if (errors[j].max <= bound) continue;
+    const double factor = std::clamp(kTuning.joint_aim * bound / errors[j].max,
                                      kTuning.joint_min_factor, kTuning.joint_max_factor);
     for (int a = skeleton.joints[j].parent; a >= 0; a = skeleton.joints[a].parent) {
       const Joint& joint = skeleton.joints[a];
@@ -63,8 +44,12 @@ void tighten_joints(ClipFitState& state) {
     for (int c : state.groups[g]) group_of[c] = static_cast<int>(g);
   }
   for (int round = 0; round < kTuning.joint_rounds; ++round) {
-    const std::vector<double> errors = joint_errors(result.target, sample_keyed_clip(result.keyed));
-    result.max_joint_error = *std::max_element(errors.begin(), errors.end());
+    const std::vector<JointError> errors =
+        joint_errors(result.target, sample_keyed_clip(result.keyed));
+    result.max_joint_error = 0.0;
+    for (const JointError& error : errors) {
+      result.max_joint_error = std::max(result.max_joint_error, error.max);
+    }
     if (result.max_joint_error <= *bound) break;
     refit_groups(state, tighten_above(state, errors, group_of, *bound));
   }
