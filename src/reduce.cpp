@@ -85,11 +85,9 @@ void measure_channels(const Clip& fitted, Reduction& reduction) {
 
 // World-space position error of every joint over every frame.
 void measure_joints(const Clip& fitted, Reduction& reduction) {
-  const std::vector<JointError> errors = joint_errors(reduction.target, fitted);
-  reduction.joints.assign(errors.size(), {});
-  for (std::size_t j = 0; j < errors.size(); ++j) {
-    reduction.joints[j] = {static_cast<int>(j), errors[j].rms, errors[j].max, errors[j].max_frame};
-    reduction.max_joint_error = std::max(reduction.max_joint_error, errors[j].max);
+  reduction.joints = joint_errors(reduction.target, fitted);
+  for (const JointError& joint : reduction.joints) {
+    reduction.max_joint_error = std::max(reduction.max_joint_error, joint.max);
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include "keyfit/clip.h"
 #include "keyfit/keyed_clip.h"
+#include "keyfit/metrics.h"
 #include "keyfit/settings.h"
 
 namespace keyfit {
@@ -39,14 +40,6 @@ struct KindFigures {
   double max = 0.0;
 };
 
-// World-space position error of one joint (end sites included), in length units.
-struct JointFigures {
-  int joint = 0;
-  double rms = 0.0;
-  double max = 0.0;
-  int max_frame = 0;
-};
-
 struct Reduction {
   KeyedClip keyed;
   Clip target;  // what the curves were fitted to: unwrapped, despiked and filtered as asked
@@ -55,8 +48,10 @@ struct Reduction {
   KindFigures rotation;
   KindFigures translation;
   KindFigures total;
-  std::vector<JointFigures> joints;  // per skeleton joint; empty for a clip without joints
-  double max_joint_error = 0.0;      // the largest of joints[].max
+  // World-space position error of each skeleton joint, in its order (metrics.h); empty for a
+  // clip without joints.
+  std::vector<JointError> joints;
+  double max_joint_error = 0.0;  // the largest of joints[].max
   // The paper's method.
   int initial_keys = 0;
   double mean_iterations = 0.0;

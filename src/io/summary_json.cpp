@@ -97,10 +97,11 @@ std::string format(const Reduction& reduction, std::string_view input) {
     channels.push_back(channel_json(reduction, channel));
   }
   Json joints = Json::array();
-  for (const JointFigures& joint : reduction.joints) {
+  for (std::size_t j = 0; j < reduction.joints.size(); ++j) {
+    const JointError& joint = reduction.joints[j];
     const Skeleton& skeleton = reduction.target.skeleton;
-    joints.push_back({{"joint", joint_label(skeleton, joint.joint)},
-                      {"end_site", skeleton.joints[joint.joint].end_site},
+    joints.push_back({{"joint", joint_label(skeleton, static_cast<int>(j))},
+                      {"end_site", skeleton.joints[j].end_site},
                       {"rms", joint.rms},
                       {"max", joint.max},
                       {"max_frame", joint.max_frame}});
