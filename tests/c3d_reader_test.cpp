@@ -3,6 +3,7 @@
 // byte offset.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -417,6 +418,50 @@ TEST(C3dReaderErrors, EveryCutOfAFileEndsInAnErrorOrAWarnedRepair) {
       EXPECT_EQ(clip.error().message.rfind("t.c3d: byte ", 0), 0u) << clip.error().message;
     }
   }
+}
+
+// Found by c3d_fuzz: a block count past the data section's start lets the parameters run into
+// bytes that are point data too (as in c3dorg_bad_parameter_section.c3d). The writer wrote its
+// points over them, and its file did not read back ("parameter '...' has data type -65"). It
+// now keeps every byte the parameters were read from and writes the points after them.
+TEST(C3dWriterRegression, ParametersInTheDataSectionAreNotWrittenOver) {
+  C3dBuilder builder = two_points(84, -0.1);
+  // Point A on frame 0 is a gap whose residual's bytes, 00 00 00 ff, end the record below: its
+  // next offset (0: the last record) and its data type (-1, characters).
+  builder.points[0][3] = static_cast<double>(std::bit_cast<float>(std::uint32_t{0xff000000}));
+  C3dBytes built = builder.build();
+  std::string& b = built.bytes;
+  ASSERT_EQ(built.data_start, 1024u);
+  // A parameter record at byte 1000 whose 35-byte name runs into the data section: 1000 length,
+  // 1001 group, 1002-1036 name, 1037-1038 next offset, 1039 type, 1040 dimensions (point B's x
+  // on frame 0, 0.0), 1041 its character. The last record of the builder points at it, and the
+  // block count says two blocks, to byte 1536.
+  bool linked = false;
+  for (const auto& [name, at] : built.record_at) {
+    if (at < 512) continue;
+    const std::size_t offset_at = at + 2 + static_cast<std::size_t>(std::abs(b[at]));
+    if (b[offset_at] == 0 && b[offset_at + 1] == 0) {
+      testing::put_u16(b, offset_at, static_cast<std::uint16_t>(1000 - offset_at), 84);
+      linked = true;
+    }
+  }
+  ASSERT_TRUE(linked);
+  b[1000] = 35;
+  b[1001] = 1;
+  b[512 + 2] = 2;
+  const Clip clip = read_ok(b);
+  ASSERT_EQ(clip.frame_count, 3);
+  ASSERT_EQ(clip.markers.valid[0], 0);
+  Result<std::string> written = c3d::format(clip);
+  ASSERT_TRUE(written.ok()) << written.error().message;
+  // The record's bytes, the data section's first 18 included, are kept; the points follow, in
+  // block 4.
+  EXPECT_EQ(written->substr(1000, 42), b.substr(1000, 42));
+  EXPECT_EQ((*written)[16], 4) << "the data section's block (header word 9)";
+  const Clip back = read_ok(*written);
+  EXPECT_EQ(back.markers.names, clip.markers.names);
+  EXPECT_EQ(back.markers.valid, clip.markers.valid);
+  EXPECT_EQ(back.markers.samples, clip.markers.samples);
 }
 
 TEST(C3dReaderErrors, FlippedBytesEndInAnErrorOrAValidClip) {

@@ -385,9 +385,19 @@ Result<Clip> Reader::read() {
   source->processor = *processor;
   source->storage = storage;
   source->scale = scale;
-  source->prefix = std::string(bytes_.substr(0, data_start));
+  // The parameters were read up to the data section's start or the section's claimed end,
+  // whichever is further, so they may lie in bytes that are point data too (a block count
+  // past the data's start: c3dorg_MACsample_sgi_int.c3d; records past it:
+  // c3dorg_bad_parameter_section.c3d). The writer keeps all of those bytes and writes the data
+  // section in the block after them, so that its points never overwrite a parameter.
+  const std::size_t parameters_end =
+      std::min(std::max(parameters_.claimed_end, context.data_start), bytes_.size());
+  std::size_t prefix_size = data_start;
+  if (parameters_end > data_start) prefix_size = (parameters_end + kBlock - 1) / kBlock * kBlock;
+  source->prefix = std::string(bytes_.substr(0, std::min(prefix_size, bytes_.size())));
+  source->prefix.resize(prefix_size, '\0');
   source->parameter_block = parameter_block;
-  source->data_block = data_block;
+  source->data_block = static_cast<int>(prefix_size / kBlock) + 1;
   source->point_count = points;
   source->frame_count = frames;
   source->analog_per_frame = analog_per_frame;

@@ -101,11 +101,11 @@ Result<std::string> format_as_source(const Clip& clip, const Source& source) {
   if (source.data_start_at < out.size() && out.size() - source.data_start_at >= 2) {
     numbers.put_u16(out, source.data_start_at, static_cast<std::uint16_t>(source.data_block));
   }
-  // A block count short of the parameters the section holds (quirk parameter_blocks_overrun)
-  // becomes the blocks up to the data; a larger one, harmless, stays.
+  // The block count becomes the blocks up to the data: a count short of the parameters the
+  // section holds (quirk parameter_blocks_overrun) would hide some, a larger one would make a
+  // reader take the points written for parameters.
   const int blocks = source.data_block - source.parameter_block;
-  if (source.block_count_at < out.size() && blocks <= 255 &&
-      static_cast<std::uint8_t>(out[source.block_count_at]) < blocks) {
+  if (source.block_count_at < out.size() && blocks >= 1 && blocks <= 255) {
     out[source.block_count_at] = static_cast<char>(blocks);
   }
   if (Status points = append_points(out, clip, numbers, source.storage, source.scale, &source);

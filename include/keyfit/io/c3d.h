@@ -58,10 +58,12 @@ struct ReadLimits {
 struct Source {
   Processor processor = Processor::intel;
   Storage storage = Storage::floating;
-  double scale = -1.0;           // POINT:SCALE as read (negative: float storage)
-  std::string prefix;            // every byte before the data section: header, parameters
-  int parameter_block = 2;       // 1-based 512-byte block of the parameter section
-  int data_block = 3;            // 1-based block of the data section (the header's word 9)
+  double scale = -1.0;      // POINT:SCALE as read (negative: float storage)
+  std::string prefix;       // every byte before the data section: header, parameters
+  int parameter_block = 2;  // 1-based 512-byte block of the parameter section
+  // 1-based block of the data section as written: the header's word 9, or the block after the
+  // parameters when they run into the source's data section (prefix then ends there).
+  int data_block = 3;
   int point_count = 0;           // points per frame in the data (the header's word 2)
   int frame_count = 0;           // frames read (fewer than claimed when the file is cut short)
   int analog_per_frame = 0;      // analog values per 3D frame, all channels (header word 3)
