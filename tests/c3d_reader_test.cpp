@@ -3,6 +3,7 @@
 // byte offset.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -458,6 +459,42 @@ TEST(C3dWriterRegression, ParametersInTheDataSectionAreNotWrittenOver) {
   // block 4.
   EXPECT_EQ(written->substr(1000, 42), b.substr(1000, 42));
   EXPECT_EQ((*written)[16], 4) << "the data section's block (header word 9)";
+  const Clip back = read_ok(*written);
+  EXPECT_EQ(back.markers.names, clip.markers.names);
+  EXPECT_EQ(back.markers.valid, clip.markers.valid);
+  EXPECT_EQ(back.markers.samples, clip.markers.samples);
+}
+
+TEST(C3dWriterRegression, ValuesOtherRecordsAlsoReadAreNotPatched) {
+  // Found by c3d_fuzz: a damaged section whose POINT:LABELS data runs over the POINT:FRAMES
+  // record. Patching FRAMES to the frame count changed a marker's name in the written file.
+  // Here the FRAMES record (its value 99 against the header's 3 frames) lies inside label B,
+  // and LABELS' next offset points at it, so both records read the same bytes.
+  const std::string frames_record(
+      "\x06\x01"
+      "FRAMES\x00\x00\x02\x00\x63\x00\x00",
+      15);
+  C3dBuilder builder = two_points(84, -0.1);
+  builder.omit = {"POINT:FRAMES"};
+  builder.labels = {"A", frames_record};
+  C3dBytes built = builder.build();
+  std::string& b = built.bytes;
+  const std::size_t labels_at = built.record_at.at("POINT:LABELS");
+  const std::size_t labels_next_at = labels_at + 2 + 6;  // after the length, id and "LABELS"
+  const std::size_t following = labels_next_at + static_cast<std::uint8_t>(b[labels_next_at]) +
+                                256 * static_cast<std::uint8_t>(b[labels_next_at + 1]);
+  const std::size_t planted = built.data_at.at("POINT:LABELS") + frames_record.size();
+  testing::put_u16(b, labels_next_at, static_cast<std::uint16_t>(planted - labels_next_at), 84);
+  testing::put_u16(b, planted + 8, static_cast<std::uint16_t>(following - (planted + 8)), 84);
+
+  const Clip clip = read_ok(b);
+  ASSERT_EQ(clip.frame_count, 3);
+  ASSERT_EQ(clip.markers.names.at(1), b.substr(planted, 13)) << "its trailing NULs trimmed";
+  ASSERT_TRUE(std::any_of(clip.warnings.begin(), clip.warnings.end(), [](const std::string& w) {
+    return w.find("POINT:FRAMES says 99 frames") != std::string::npos;
+  }));
+  Result<std::string> written = c3d::format(clip);
+  ASSERT_TRUE(written.ok()) << written.error().message;
   const Clip back = read_ok(*written);
   EXPECT_EQ(back.markers.names, clip.markers.names);
   EXPECT_EQ(back.markers.valid, clip.markers.valid);

@@ -140,6 +140,7 @@ Result<ParameterSection> SectionReader::read() {
         groups[-id] = upper(name);
       }
       furthest = std::max(furthest, offset_at + 2);
+      section.records.push_back({at, offset_at + 2});
     } else {
       if (offset_at + 4 > limit) {
         return error_at(at, fmt::format("parameter '{}' runs past the section's end at byte {}",
@@ -179,6 +180,7 @@ Result<ParameterSection> SectionReader::read() {
                                     printable(name), parameter.data_size, limit));
       }
       furthest = std::max(furthest, parameter.data_at + parameter.data_size);
+      section.records.push_back({at, parameter.data_at + parameter.data_size});
       pending.push_back({id, std::move(parameter)});
       if (next < 0) {
         warn(Quirk::corrupt_group,
@@ -225,6 +227,13 @@ const Parameter* ParameterSection::find(std::string_view group, std::string_view
     if (iequals(parameter.group, group) && iequals(parameter.name, name)) return &parameter;
   }
   return nullptr;
+}
+
+bool ParameterSection::shared_with_another_record(const Parameter& owner, std::size_t at,
+                                                  std::size_t size) const {
+  return std::any_of(records.begin(), records.end(), [&](const RecordSpan& record) {
+    return record.begin != owner.record_at && record.begin < at + size && at < record.end;
+  });
 }
 
 Result<ParameterSection> read_parameters(const ParameterContext& context) {

@@ -29,15 +29,26 @@ struct Parameter {
   std::size_t element_count() const { return data_size / element_size(); }
 };
 
+// The bytes a record occupies that a reader interprets: its name, id and next offset, and a
+// parameter's type, dimensions and data (a group's description is not read).
+struct RecordSpan {
+  std::size_t begin = 0;
+  std::size_t end = 0;  // one past the last byte
+};
+
 struct ParameterSection {
   Processor processor = Processor::intel;
   std::size_t start = 0;           // file offset of the section (its 4-byte header)
   std::size_t claimed_end = 0;     // start + 512 x the block count its header gives
   std::size_t block_count_at = 0;  // file offset of that block count byte
   std::vector<Parameter> parameters;
+  std::vector<RecordSpan> records;  // every record read, groups and ignored ones included
 
   // By group and name, in any letter case; null when absent.
   const Parameter* find(std::string_view group, std::string_view name) const;
+  // Whether bytes [at, at + size) of `owner`'s data are also read as part of another record,
+  // as in a damaged section whose records overlap: changing them would change that record.
+  bool shared_with_another_record(const Parameter& owner, std::size_t at, std::size_t size) const;
 };
 
 // What read_parameters needs to know and reports.

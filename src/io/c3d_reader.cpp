@@ -403,9 +403,13 @@ Result<Clip> Reader::read() {
   source->analog_per_frame = analog_per_frame;
   read_analog(*source, rate);
   note_events();
+  // A value whose bytes another record also reads (overlapping records) is left as it is: the
+  // reader repairs it the same way when it reads the written file back.
   const auto int16_at = [&](std::string_view name) {
     const Parameter* p = parameters_.find("POINT", name);
-    return p && p->type == 2 && p->data_size >= 2 ? p->data_at : std::string::npos;
+    const bool patchable = p && p->type == 2 && p->data_size >= 2 &&
+                           !parameters_.shared_with_another_record(*p, p->data_at, 2);
+    return patchable ? p->data_at : std::string::npos;
   };
   source->frames_at = int16_at("FRAMES");
   source->data_start_at = int16_at("DATA_START");

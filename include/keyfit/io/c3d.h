@@ -72,8 +72,8 @@ struct Source {
   std::string analog;            // frame_count x analog_per_frame values, as stored
   std::vector<float> residuals;  // the fourth word of each point, point by point, frame by frame
   // Where the writer patches the values it changes (std::string::npos when absent): the data
-  // of POINT:FRAMES and POINT:DATA_START (int16 parameters) and the parameter section's block
-  // count byte.
+  // of POINT:FRAMES and POINT:DATA_START (int16 parameters; npos too when another record of a
+  // damaged section reads the same bytes) and the parameter section's block count byte.
   std::size_t frames_at = std::string::npos;
   std::size_t data_start_at = std::string::npos;
   std::size_t block_count_at = std::string::npos;
