@@ -18,6 +18,7 @@ Result<Reduction> run_method(const Clip& unwrapped, const ReduceSettings& settin
   if (settings.method == Method::paper) {
     PaperOptions options = settings.paper;
     options.threads = settings.threads;
+    options.progress = settings.progress;
     PaperClipFit fit = reduce_paper(unwrapped, options);
     reduction.keyed = std::move(fit.keyed);
     reduction.target = unwrapped;

@@ -4,6 +4,7 @@
 // program, a script, a pipeline) gets the same checks the library relies on.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string_view>
 
@@ -123,6 +124,11 @@ struct ReduceSettings {
   int threads = 0;
   KeyForms forms;  // At least one.
   GapFilling gaps;
+  // Called with the share of the fit done, 0 to 1, for a progress display: by the paper's
+  // method after each channel, by the default method after each stage. It may be called from
+  // several fitting threads at once, so it must be thread safe. The result does not depend on
+  // it. Empty (default): not called.
+  std::function<void(double done)> progress;
 
   Status validate() const;
 };

@@ -1,6 +1,7 @@
 #include "keyfit/fit/paper.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -356,8 +357,12 @@ PaperClipFit reduce_paper(const Clip& clip, const PaperOptions& options) {
   PaperClipFit result;
   const int channels = clip.channel_count();
   result.channels.resize(channels);
-  parallel_for(channels, options.threads,
-               [&](int c) { result.channels[c] = fit_channel_paper(clip.channel(c), options); });
+  std::atomic<int> fitted{0};
+  parallel_for(channels, options.threads, [&](int c) {
+    result.channels[c] = fit_channel_paper(clip.channel(c), options);
+    const int done = ++fitted;
+    if (options.progress) options.progress(static_cast<double>(done) / channels);
+  });
   KeyedClip& keyed = result.keyed;
   keyed.skeleton = clip.skeleton;
   keyed.frame_time = clip.frame_time;

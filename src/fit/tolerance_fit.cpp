@@ -9,22 +9,31 @@ namespace keyfit {
 // The stages, in order (tolerance_stages.h; inside the key selection, each group's own stages
 // in group_fit.h).
 Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ReduceSettings& settings) {
+  // The stages' shares of the time, roughly, for the progress display.
+  const auto report = [&settings](double done) {
+    if (settings.progress) settings.progress(done);
+  };
   fit::ClipFitState state(settings);
   if (Status prepared = fit::prepare(clip, state); !prepared) return prepared.error();
   fit::set_tolerances(state);
+  report(0.1);
   if (settings.forms.euler) {
     fit::select_group_keys(state);
+    report(0.5);
     fit::tighten_joints(state);
   } else {
     fit::no_euler_keys(state);
   }
+  report(0.6);
   if (settings.forms.quaternion) state.result.quaternion = fit::fit_quaternions(state);
+  report(0.9);
   if (clip.markers.count() > 0) {
     fit::MarkerFit markers = fit::fit_markers(state);
     state.result.keyed.markers = std::move(markers.keys);
     state.result.markers = std::move(markers.markers);
   }
   fit::report_tolerances(state);
+  report(1.0);
   return std::move(state.result);
 }
 

@@ -1,5 +1,5 @@
 // keyfit reduce IN -o OUT [-o OUT ...] [--method default|paper]: fit key frames to every
-// channel.
+// channel. With several inputs, a folder, or -o OUTDIR/, a batch (batch.h).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,17 +7,20 @@
 #include <memory>
 #include <set>
 
+#include "batch.h"
 #include "cli.h"
 #include "keyfit/io/file.h"
 #include "keyfit/io/formats.h"
 #include "keyfit/io/summary_json.h"
 #include "keyfit/reduce.h"
+#include "progress.h"
 
 namespace keyfit::cli {
 namespace {
 
 struct ReduceOptions {
-  std::string input;
+  std::vector<std::string> inputs;  // IN...: one file, or a batch's files and folders
+  std::string input;                // the single input of a run that is not a batch
   std::vector<std::string> outputs;
   std::string summary;  // --summary FILE.json; empty when not asked
   std::string method = "default";
@@ -33,6 +36,15 @@ struct ReduceOptions {
   std::vector<const CLI::Option*> paper_only;
   const CLI::Option* lowpass = nullptr;
   const CLI::Option* lowpass_order = nullptr;
+  // Batch mode (batch.h): its own options, and those a worker does not get from the command.
+  std::vector<std::string> formats;
+  int jobs = 0;
+  bool skip_existing = false;
+  std::string shard;
+  std::string settings_file;
+  std::vector<const CLI::Option*> batch_only;
+  std::vector<const CLI::Option*> not_forwarded;
+  const CLI::App* command = nullptr;
 };
 
 // The keys each output needs (reduction_keys): the forms the run fits.
@@ -227,19 +239,23 @@ Status can_create(const std::string& output) {
   return {};
 }
 
-int run_reduce(ReduceOptions options) {
-  // An option the chosen method does not read is a mistake to report, not to ignore.
+// The usage error of an option the chosen method does not read, empty if none: a mistake to
+// report, not to ignore.
+std::string refuse_method_options(const ReduceOptions& options) {
   const bool paper_method = options.method == "paper";
   if (const CLI::Option* stray =
           first_given(paper_method ? options.default_only : options.paper_only)) {
-    return report_usage_error(
-        fmt::format("{} applies to {}, not to --method {}", stray->get_name(),
-                    paper_method ? "the default method" : "--method paper", options.method),
-        "reduce");
+    return fmt::format("{} applies to {}, not to --method {}", stray->get_name(),
+                       paper_method ? "the default method" : "--method paper", options.method);
   }
   if (options.lowpass_order->count() > 0 && options.lowpass->count() == 0) {
-    return report_usage_error("--lowpass-order needs --lowpass HZ", "reduce");
+    return "--lowpass-order needs --lowpass HZ";
   }
+  return {};
+}
+
+int run_reduce(ReduceOptions options) {
+  const bool paper_method = options.method == "paper";
   std::vector<const FormatDescriptor*> formats;
   for (const std::string& output : options.outputs) {
     Result<const FormatDescriptor*> format = reduction_output_format(output);
@@ -286,7 +302,14 @@ int run_reduce(ReduceOptions options) {
 
   ReduceSettings settings = settings_of(options);
   settings.forms = forms;
+  // A bar on a terminal once the fit has run 1.5 s; never plain lines, so that a single run's
+  // standard error stays as it was (only warnings and errors) in logs and scripts.
+  const ProgressStyle style = progress_style(options.quiet);
+  RunProgress progress(style == ProgressStyle::bar ? style : ProgressStyle::none,
+                       std::filesystem::path(options.input).filename().string());
+  settings.progress = [&progress](double share) { progress.update(share); };
   Result<Reduction> done = reduce(*read, settings);
+  progress.finish();
   if (!done) {
     return report_failure(Error{fmt::format("{}: {}", options.input, done.error().message)});
   }
@@ -324,6 +347,58 @@ int run_reduce(ReduceOptions options) {
   return kExitSuccess;
 }
 
+bool listed(const std::vector<const CLI::Option*>& options, const CLI::Option* option) {
+  return std::find(options.begin(), options.end(), option) != options.end();
+}
+
+// The batch's request: its own options, and the fitting options each worker gets.
+BatchRequest batch_request(const ReduceOptions& options) {
+  BatchRequest request;
+  request.inputs = options.inputs;
+  request.outdir = options.outputs.front();
+  request.formats = options.formats.empty() ? std::vector<std::string>{"json"} : options.formats;
+  request.jobs = options.jobs;
+  request.summary = options.summary;
+  request.skip_existing = options.skip_existing;
+  request.shard = options.shard;
+  request.settings = options.settings_file;
+  request.quiet = options.quiet;
+  request.paper = options.method == "paper";
+  for (const CLI::Option* option : options.command->get_options()) {
+    if (listed(options.not_forwarded, option) || listed(options.batch_only, option)) continue;
+    const bool flag = option->get_type_size_max() == 0;
+    request.settable[option->get_single_name()] = flag;
+    if (option->count() == 0) continue;
+    if (option->get_single_name() == "threads") request.threads_given = true;
+    request.options[option->get_single_name()] =
+        flag ? std::vector<std::string>{} : std::vector<std::string>(option->results());
+  }
+  return request;
+}
+
+int run_command(ReduceOptions options) {
+  if (std::string refusal = refuse_method_options(options); !refusal.empty()) {
+    return report_usage_error(refusal, "reduce");
+  }
+  if (is_batch(options.inputs, options.outputs)) {
+    if (options.outputs.size() != 1) {
+      return report_usage_error(
+          "a batch (several inputs, or a folder) writes into one folder: give -o OUTDIR/ once, "
+          "and the formats with --format json,glb,...",
+          "reduce");
+    }
+    return run_batch(batch_request(options));
+  }
+  if (const CLI::Option* stray = first_given(options.batch_only)) {
+    return report_usage_error(
+        fmt::format("{} applies to batch runs (several inputs, a folder, or -o OUTDIR/)",
+                    stray->get_name()),
+        "reduce");
+  }
+  options.input = options.inputs.front();
+  return run_reduce(std::move(options));
+}
+
 }  // namespace
 
 Command add_reduce_command(CLI::App& app) {
@@ -331,19 +406,24 @@ Command add_reduce_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "reduce", "Fit key frames with tangents to every channel, removing jitter.");
   const FormatRegistry& registry = builtin_formats();
-  command
-      ->add_option("IN", options->input,
-                   fmt::format("Input capture file ({})", registry.clip_reader_extensions()))
-      ->required();
-  command
-      ->add_option("-o,--output", options->outputs,
-                   fmt::format("Output file, format by extension ({}): .json and .anim get Euler "
-                               "keys with their tangents, .gltf and .glb quaternion keys, the "
-                               "others the fitted curves at every original frame; may be given "
-                               "more than once, each output getting the keys it needs",
-                               registry.reduction_writer_extensions()))
-      ->required()
-      ->allow_extra_args(false);
+  CLI::Option* inputs =
+      command
+          ->add_option("IN", options->inputs,
+                       fmt::format("Input capture file ({}); several files or folders (searched "
+                                   "recursively) make a batch",
+                                   registry.clip_reader_extensions()))
+          ->required();
+  CLI::Option* outputs =
+      command
+          ->add_option(
+              "-o,--output", options->outputs,
+              fmt::format("Output file, format by extension ({}): .json and .anim get Euler "
+                          "keys with their tangents, .gltf and .glb quaternion keys, the "
+                          "others the fitted curves at every original frame; may be given "
+                          "more than once, each output getting the keys it needs",
+                          registry.reduction_writer_extensions()))
+          ->required()
+          ->allow_extra_args(false);
   command
       ->add_option("--method", options->method,
                    "Fitting method: default (a tolerance met with the fewest keys) or paper "
@@ -489,13 +569,42 @@ Command add_reduce_command(CLI::App& app) {
   command
       ->add_option("--summary", options->summary,
                    "Also write the run's figures (per channel, per kind, per joint) as a JSON "
-                   "summary (docs/summary-format.md)")
+                   "summary (docs/summary-format.md); in a batch, the batch summary of every "
+                   "file (docs/batch.md)")
       ->type_name("FILE.json");
-  command->add_flag("-q,--quiet", options->quiet,
-                    "Print the summary without the channel (or marker) table");
+  CLI::Option* quiet =
+      command->add_flag("-q,--quiet", options->quiet,
+                        "Print the summary without the channel (or marker) table, and no progress");
+  CLI::Option* summary = command->get_option("--summary");
+  auto* batch = command->add_option_group("batch (several inputs, a folder, or -o OUTDIR/)");
+  options->batch_only = {
+      batch
+          ->add_option("--format", options->formats,
+                       "Output formats of every input, by extension (json,glb,...), written "
+                       "to OUTDIR mirroring the inputs [json]")
+          ->delimiter(',')
+          ->type_name("EXT,..."),
+      batch->add_option("--jobs", options->jobs, "Worker processes at once; 0 = one per core")
+          ->capture_default_str()
+          ->check(CLI::Range(0, 1024)),
+      batch->add_flag("--skip-existing", options->skip_existing,
+                      "Leave inputs whose outputs all exist (a restarted batch redoes the rest)"),
+      batch
+          ->add_option("--shard", options->shard,
+                       "Take shard I (from 0) of N: the inputs whose index is I modulo N")
+          ->type_name("I/N"),
+      batch
+          ->add_option("--settings", options->settings_file,
+                       "Settings file for every input (JSON: option names and values); a "
+                       "settings file beside an input wins over it and the command line "
+                       "(docs/batch.md)")
+          ->type_name("FILE.json"),
+  };
+  options->not_forwarded = {inputs, outputs, summary, quiet, command->get_help_ptr()};
+  options->command = command;
   for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);
   for (const CLI::Option* option : group->get_options()) options->paper_only.push_back(option);
-  return {command, [options] { return run_reduce(*options); }};
+  return {command, [options] { return run_command(*options); }};
 }
 
 }  // namespace keyfit::cli

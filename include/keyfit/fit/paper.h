@@ -26,6 +26,7 @@
 //    directly and gives the same optimum.
 #pragma once
 
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -66,6 +67,9 @@ struct PaperOptions {
   bool fast = true;
   // Channels fitted at once; 0 = one per hardware thread. The result does not depend on it.
   int threads = 0;
+  // Called by reduce_paper after each channel with the share of channels fitted (0 to 1), from
+  // the fitting threads, possibly at once: it must be thread safe. Empty (default): not called.
+  std::function<void(double done)> progress;
 };
 
 // Steps of the four component kinds.
