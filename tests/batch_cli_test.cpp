@@ -29,7 +29,7 @@ std::string describe(const RunResult& run) {
 }
 
 // A generated walk of `seconds` at 30 fps, different for every seed.
-void sample(const fs::path& path, int seed, double seconds = 1.0) {
+void sample(const fs::path& path, int seed, int seconds = 1) {
   fs::create_directories(path.parent_path());
   const RunResult run = run_keyfit({"sample", path.string(), "--seed", std::to_string(seed),
                                     "--duration", std::to_string(seconds), "--fps", "30"});
@@ -67,9 +67,9 @@ std::vector<std::string> names(const std::map<std::string, std::string>& files) 
 fs::path library(const fs::path& dir) {
   const fs::path lib = dir / "lib";
   sample(lib / "a.bvh", 1);
-  sample(lib / "b.bvh", 2, 0.5);
+  sample(lib / "b.bvh", 2, 2);
   sample(lib / "sub" / "c.bvh", 3);
-  sample(lib / "sub" / "d.bvh", 4, 1.5);
+  sample(lib / "sub" / "d.bvh", 4, 3);
   sample(lib / "sub" / "deeper" / "e.bvh", 5);
   return lib;
 }
@@ -183,7 +183,7 @@ TEST(BatchCli, SkipExistingLeavesCompleteOutputsAndRedoesTheRest) {
   EXPECT_EQ(read_file(out / "a.json"), "left alone");
   EXPECT_EQ(fs::last_write_time(out / "a.json"), a_time);
   std::map<std::string, std::string> second = tree(out);
-  second["a.json"] = first["a.json"];
+  second["a.json"] = first.at("a.json");
   EXPECT_EQ(second, first);  // c.csv is back, byte for byte
   EXPECT_NE(run.out.find("files: 5 (1 ok, 0 failed, 4 skipped)"), std::string::npos) << run.out;
 }
@@ -191,8 +191,8 @@ TEST(BatchCli, SkipExistingLeavesCompleteOutputsAndRedoesTheRest) {
 TEST(BatchCli, ShardsAsSeparateProcessesWriteExactlyWhatOneRunWrites) {
   const fs::path dir = scratch_dir();
   const fs::path lib = library(dir);
-  sample(lib / "sub" / "f.bvh", 6, 0.7);
-  sample(lib / "g.bvh", 7, 0.4);
+  sample(lib / "sub" / "f.bvh", 6, 2);
+  sample(lib / "g.bvh", 7);
   const fs::path whole = dir / "whole";
   const RunResult one = run_keyfit(
       {"reduce", lib.string(), "-o", whole.string() + "/", "--format", "json,glb,bvh", "-q"});
@@ -285,10 +285,14 @@ TEST(BatchCli, MarkersOnlyInputSkipsFormatsThatNeedASkeleton) {
   EXPECT_EQ(names(tree(out)), (std::vector<std::string>{stem + ".json", "walk.glb", "walk.json"}));
   EXPECT_NE(run.out.find("not written as glTF: glTF needs a skeleton; C3D holds markers only"),
             std::string::npos);
-  const json* markers = entry_for(json::parse(read_file(summary)), c3d.front().filename().string());
+  const json document = json::parse(read_file(summary));
+  const json* markers = entry_for(document, c3d.front().filename().string());
   ASSERT_NE(markers, nullptr);
   EXPECT_EQ((*markers)["not_written"][0]["format"], "glTF");
   EXPECT_GT((*markers)["keys"].get<int>(), 0);
+  EXPECT_EQ((*markers)["keys"], (*markers)["summary"]["markers"]["totals"]["keys"]);
+  EXPECT_EQ((*markers)["length_max"], (*markers)["summary"]["markers"]["totals"]["max"]);
+  EXPECT_TRUE((*markers)["rotation_max"].is_null());
 }
 
 // A usage error: status 2, the error on standard error, nothing written.
@@ -336,6 +340,7 @@ TEST(BatchCli, UsageErrorsBeforeAnythingRuns) {
     expect_usage_error(arguments, option.front() + " applies to batch runs", dir / "k.json");
   }
   // An input folder as the output folder of key files given as inputs would overwrite them.
+  fs::create_directories(dir / "keys");
   write_file(dir / "keys" / "k.json", "{}");
   expect_usage_error(
       {"reduce", (dir / "keys" / "k.json").string(), x, "-o", (dir / "keys").string()},

@@ -48,8 +48,11 @@ FileFigures figures_of(const json& summary) {
   // The Euler keys when fitted, else the quaternion keys (glTF only), else the markers'.
   json totals = summary.value("totals", json(nullptr));
   if (totals.is_null() && summary.contains("quaternion")) totals = summary["quaternion"]["totals"];
-  if (summary.contains("markers") && summary["markers"].is_object() &&
-      (totals.is_null() || totals.value("keys", 0) == 0)) {
+  const auto channels = [](const json& kinds) {
+    if (!kinds.is_object()) return 0;
+    return kinds["rotation"].value("channels", 0) + kinds["translation"].value("channels", 0);
+  };
+  if (channels(totals) == 0 && summary.contains("markers") && summary["markers"].is_object()) {
     const json& markers = summary["markers"]["totals"];
     figures.keys = markers.value("keys", std::int64_t{0});
     figures.samples = markers.value("samples", std::int64_t{0});

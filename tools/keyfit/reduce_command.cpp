@@ -364,9 +364,13 @@ BatchRequest batch_request(const ReduceOptions& options) {
   request.settings = options.settings_file;
   request.quiet = options.quiet;
   request.paper = options.method == "paper";
-  for (const CLI::Option* option : options.command->get_options()) {
+  std::vector<const CLI::Option*> all = options.command->get_options();
+  for (const CLI::App* group : options.command->get_subcommands({})) {
+    for (const CLI::Option* option : group->get_options()) all.push_back(option);
+  }
+  for (const CLI::Option* option : all) {
     if (listed(options.not_forwarded, option) || listed(options.batch_only, option)) continue;
-    const bool flag = option->get_type_size_max() == 0;
+    const bool flag = option->get_expected_max() == 0;  // add_flag: expected(0)
     request.settable[option->get_single_name()] = flag;
     if (option->count() == 0) continue;
     if (option->get_single_name() == "threads") request.threads_given = true;
