@@ -327,8 +327,10 @@ TEST(BatchCli, UsageErrorsBeforeAnythingRuns) {
                      "--format glb: glTF needs quaternion keys", out);
   expect_usage_error({"reduce", x, y, "-o", (dir / "k.json").string()},
                      "-o " + (dir / "k.json").string() + ": with several inputs or a folder", out);
-  expect_usage_error({"reduce", x, "-o", outdir, "-o", (dir / "k.json").string()},
-                     "a batch (several inputs, or a folder) writes into one folder", out);
+  sample(dir / "z.bvh", 3);
+  expect_usage_error(
+      {"reduce", x, (dir / "z.bvh").string(), "-o", outdir, "-o", (dir / "k.json").string()},
+      "a batch (several inputs, or a folder) writes into one folder", out);
   // Batch options in a single run.
   for (const std::vector<std::string>& option : {std::vector<std::string>{"--format", "json"},
                                                  {"--jobs", "2"},

@@ -330,9 +330,9 @@ bool is_batch(const std::vector<std::string>& inputs, const std::vector<std::str
   std::error_code ec;
   if (inputs.size() > 1) return true;
   if (!inputs.empty() && fs::is_directory(inputs.front(), ec)) return true;
-  return std::any_of(outputs.begin(), outputs.end(), [&](const std::string& output) {
-    return output.ends_with('/') || fs::is_directory(output, ec);
-  });
+  // Only a lone -o: "-o k.json -o folder/" stays a single run that fails on the folder.
+  return outputs.size() == 1 &&
+         (outputs.front().ends_with('/') || fs::is_directory(outputs.front(), ec));
 }
 
 int run_batch(const BatchRequest& request) {

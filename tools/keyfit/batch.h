@@ -27,7 +27,7 @@ struct BatchRequest {
 };
 
 // Decides whether a `reduce` command line is a batch: more than one input, an input that is a
-// folder, or an -o naming a folder (ending in '/' or an existing folder).
+// folder, or a single -o naming a folder (ending in '/' or an existing folder).
 bool is_batch(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs);
 
 // Runs the batch; returns the exit status: 2 for a usage error before anything ran, 1 when any
