@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "fit/tolerance_fit.h"
@@ -113,6 +115,38 @@ TEST(Reduce, PaperMethodFiguresMatchItsKeys) {
   }
   EXPECT_EQ(done->initial_keys, initial);
   EXPECT_GT(done->max_iterations, 0);
+}
+
+// The progress hook: called from the fitting threads, never past 1, ending at 1 for each method
+// (the paper's method once per channel), and the keys are those of a run without it.
+TEST(Reduce, ReportsProgressWithoutChangingTheKeys) {
+  for (const Method method : {Method::tolerance, Method::paper}) {
+    ReduceSettings settings;
+    settings.method = method;
+    settings.threads = 2;
+    const Clip clip = walk(1.0);
+    Result<Reduction> plain = reduce(clip, settings);
+    ASSERT_TRUE(plain.ok()) << plain.error().message;
+    std::mutex mutex;
+    std::vector<double> shares;
+    settings.progress = [&](double done) {
+      const std::lock_guard lock(mutex);
+      shares.push_back(done);
+    };
+    Result<Reduction> watched = reduce(clip, settings);
+    ASSERT_TRUE(watched.ok()) << watched.error().message;
+    EXPECT_EQ(keys_json::format(watched->keyed), keys_json::format(plain->keyed));
+    ASSERT_FALSE(shares.empty());
+    std::sort(shares.begin(), shares.end());
+    EXPECT_GT(shares.front(), 0.0);
+    EXPECT_EQ(shares.back(), 1.0);
+    if (method == Method::paper) {
+      EXPECT_EQ(shares.size(), static_cast<std::size_t>(clip.channel_count()));
+      EXPECT_EQ(shares.front(), 1.0 / clip.channel_count());
+    } else {
+      EXPECT_EQ(shares, (std::vector<double>{0.1, 0.5, 0.6, 0.9, 1.0}));
+    }
+  }
 }
 
 // reduce() is a front: the keys are the methods' own, on the unwrapped clip.
