@@ -295,6 +295,27 @@ TEST(BatchCli, MarkersOnlyInputSkipsFormatsThatNeedASkeleton) {
   EXPECT_TRUE((*markers)["rotation_max"].is_null());
 }
 
+// CMU's cmu_charleston1.amc and cmu_charleston2.amc share cmu_charleston.asf: a settings file
+// in their folder names it, relative to itself, and the batch runs from another folder.
+TEST(BatchCli, SettingsFileNamesASharedSkeletonBesideIt) {
+  KEYFIT_REQUIRE_MOCAP("asf-amc");
+  const fs::path dir = scratch_dir();
+  const fs::path amc = dir / "amc";
+  fs::create_directories(amc);
+  for (const char* name : {"cmu_charleston.asf", "cmu_charleston1.amc", "cmu_charleston2.amc"}) {
+    fs::copy_file(testing::mocap_dir("asf-amc") / name, amc / name);
+  }
+  const fs::path out = dir / "out";
+  const RunResult without = run_keyfit({"reduce", amc.string(), "-o", out.string() + "/", "-q"});
+  EXPECT_EQ(without.exit_code, 1) << describe(without);
+  EXPECT_NE(without.out.find("no skeleton file given and none beside it"), std::string::npos);
+  write_file(amc / "keyfit-settings.json", R"({"skeleton": "cmu_charleston.asf"})");
+  const RunResult with = run_keyfit({"reduce", amc.string(), "-o", out.string() + "/", "-q"});
+  ASSERT_EQ(with.exit_code, 0) << describe(with);
+  EXPECT_EQ(names(tree(out)),
+            (std::vector<std::string>{"cmu_charleston1.json", "cmu_charleston2.json"}));
+}
+
 // A usage error: status 2, the error on standard error, nothing written.
 void expect_usage_error(const std::vector<std::string>& arguments, const std::string& message,
                         const fs::path& out) {

@@ -14,9 +14,9 @@ extern char** environ;
 namespace keyfit::cli {
 
 std::filesystem::path own_executable() {
-  std::error_code ec;
-  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::path("/proc/self/exe") : self;
+  // The running program's own file, even when build/keyfit is replaced while the batch runs
+  // (a rebuild, an upgrade): every worker is the same program as its parent.
+  return "/proc/self/exe";
 }
 
 namespace {

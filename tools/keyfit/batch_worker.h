@@ -14,7 +14,8 @@
 
 namespace keyfit::cli {
 
-// This program's own executable (/proc/self/exe), to run as the workers.
+// This program's own executable (/proc/self/exe, which stays the running program's file even
+// when its path is replaced), to run as the workers.
 std::filesystem::path own_executable();
 
 // Starts `program` with `arguments` (arguments[0] is the name it sees), its standard output

@@ -42,9 +42,13 @@ Result<OptionValues> apply_settings_file(const std::filesystem::path& path,
       return Error{fmt::format("{}: \"{}\": {}", path.string(), key, words.error().message)};
     if (known->second && !value.get<bool>()) {
       base.erase(key);
-    } else {
-      base[key] = *words;
+      continue;
     }
+    // A file named in a settings file is found beside it, wherever the command runs.
+    if (key == "skeleton" && std::filesystem::path(words->front()).is_relative()) {
+      words->front() = (path.parent_path() / words->front()).string();
+    }
+    base[key] = *words;
   }
   return base;
 }

@@ -3,7 +3,8 @@
 //
 //   {"rotation-tolerance": 0.5, "method": "paper", "despike": true}
 //
-// A flag takes true or false; every other value is a number or a string. docs/batch.md.
+// A flag takes true or false; every other value is a number or a string. A relative
+// "skeleton" path is relative to the settings file's folder. docs/batch.md.
 #pragma once
 
 #include <filesystem>
