@@ -324,6 +324,22 @@ int cores() {
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
+// Every worker's options: --settings FILE, the command line over it, and --threads to share
+// the cores between the jobs unless one of them gives it.
+Result<OptionValues> worker_options(const BatchRequest& request, int jobs) {
+  OptionValues options;
+  if (!request.settings.empty()) {
+    Result<OptionValues> read = apply_settings_file(request.settings, request.settable, {});
+    if (!read) return read.error();
+    options = std::move(*read);
+  }
+  for (const auto& [name, values] : request.options) options[name] = values;
+  if (!options.contains("threads")) {
+    options["threads"] = {std::to_string(std::max(1, cores() / jobs))};
+  }
+  return options;
+}
+
 }  // namespace
 
 bool is_batch(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
@@ -360,16 +376,18 @@ int run_batch(const BatchRequest& request) {
   for (std::size_t i = 0; i < planned->size(); ++i) {
     if (in_shard(i, shard)) files.push_back((*planned)[i]);
   }
-  OptionValues options;
-  if (!request.settings.empty()) {
-    Result<OptionValues> read = apply_settings_file(request.settings, request.settable, {});
-    if (!read) return report_failure(read.error());
-    options = std::move(*read);
-  }
-  for (const auto& [name, values] : request.options) options[name] = values;  // the command wins
   const int jobs = std::clamp(request.jobs > 0 ? request.jobs : cores(), 1,
                               std::max<int>(1, static_cast<int>(files.size())));
-  if (!request.threads_given) options["threads"] = {std::to_string(std::max(1, cores() / jobs))};
+  Result<OptionValues> options = worker_options(request, jobs);
+  if (!options) return report_failure(options.error());
+  // The summary is written last: a folder it cannot go in fails the batch before it runs.
+  if (const fs::path summary(request.summary); !request.summary.empty() &&
+                                               summary.has_parent_path() &&
+                                               !fs::is_directory(summary.parent_path(), ec)) {
+    return report_failure(
+        Error{fmt::format("{}: cannot create the summary: folder {} does not exist",
+                          request.summary, summary.parent_path().string())});
+  }
   fs::create_directories(request.outdir, ec);
   if (ec) {
     return report_failure(
@@ -379,7 +397,7 @@ int run_batch(const BatchRequest& request) {
   if (scratch.path().empty()) return report_failure(Error{"cannot create a temporary folder"});
 
   const Clock::time_point start = Clock::now();
-  BatchRun run(request, std::move(files), std::move(options), jobs, scratch.path());
+  BatchRun run(request, std::move(files), std::move(*options), jobs, scratch.path());
   run.run();
   const BatchTotals totals{std::chrono::duration<double>(Clock::now() - start).count(), jobs};
   print_batch_table(run.files(), run.results(), totals);

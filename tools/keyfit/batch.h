@@ -17,11 +17,10 @@ struct BatchRequest {
   int jobs = 0;                      // --jobs; 0 = one per core
   std::string summary;               // --summary FILE.json; empty when not asked
   bool skip_existing = false;
-  std::string shard;     // --shard I/N; empty = every input
-  std::string settings;  // --settings FILE; empty when not given
-  bool quiet = false;    // no progress
-  bool paper = false;    // the command line asks for --method paper
-  bool threads_given = false;
+  std::string shard;         // --shard I/N; empty = every input
+  std::string settings;      // --settings FILE; empty when not given
+  bool quiet = false;        // no progress
+  bool paper = false;        // the command line asks for --method paper
   OptionValues options;      // the fitting options given on the command line
   SettableOptions settable;  // the options a settings file may set
 };

@@ -373,7 +373,6 @@ BatchRequest batch_request(const ReduceOptions& options) {
     const bool flag = option->get_expected_max() == 0;  // add_flag: expected(0)
     request.settable[option->get_single_name()] = flag;
     if (option->count() == 0) continue;
-    if (option->get_single_name() == "threads") request.threads_given = true;
     request.options[option->get_single_name()] =
         flag ? std::vector<std::string>{} : std::vector<std::string>(option->results());
   }
