@@ -386,5 +386,34 @@ TEST(BatchCli, MissingInputOrEmptyFolderFailsWithOne) {
   }
 }
 
+// What fails every file fails the batch before anything runs: a bad --settings file, a
+// summary whose folder does not exist.
+TEST(BatchCli, CommandWideFailuresStopTheBatchBeforeItRuns) {
+  const fs::path dir = scratch_dir();
+  sample(dir / "lib" / "a.bvh", 1);
+  const fs::path out = dir / "out";
+  write_file(dir / "bad.json", R"({"rotation-tolerance": "x", "keys": 3, "despike": 1})");
+  write_file(dir / "notjson.json", "[1, 2]");
+  for (const auto& [arguments, message] :
+       std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--settings", (dir / "missing.json").string()}, (dir / "missing.json").string()},
+           {{"--settings", (dir / "notjson.json").string()},
+            (dir / "notjson.json").string() +
+                ": a settings file is a JSON object of option names and values"},
+           {{"--settings", (dir / "bad.json").string()},
+            (dir / "bad.json").string() + ": \"despike\": expected true or false (it is a flag)"},
+           {{"--summary", (dir / "nowhere" / "b.json").string()},
+            (dir / "nowhere" / "b.json").string() + ": cannot create the summary"}}) {
+    std::vector<std::string> command = {"reduce", (dir / "lib").string(), "-o", out.string() + "/"};
+    command.insert(command.end(), arguments.begin(), arguments.end());
+    const RunResult run = run_keyfit(command);
+    SCOPED_TRACE(describe(run));
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_EQ(run.err.rfind("keyfit: error: " + message, 0), 0u);
+    EXPECT_EQ(run.out, "");
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 }  // namespace
 }  // namespace keyfit
