@@ -420,11 +420,13 @@ Command add_reduce_command(CLI::App& app) {
       command
           ->add_option(
               "-o,--output", options->outputs,
-              fmt::format("Output file, format by extension ({}): .json and .anim get Euler "
-                          "keys with their tangents, .gltf and .glb quaternion keys, the "
-                          "others the fitted curves at every original frame; may be given "
-                          "more than once, each output getting the keys it needs",
-                          registry.reduction_writer_extensions()))
+              fmt::format(
+                  "Output file, format by extension ({}): .json and .anim get Euler "
+                  "keys with their tangents, .gltf and .glb quaternion keys, the "
+                  "others the fitted curves at every original frame; may be given "
+                  "more than once, each output getting the keys it needs; in a batch, once: "
+                  "the output folder (OUTDIR/)",
+                  registry.reduction_writer_extensions()))
           ->required()
           ->allow_extra_args(false);
   command
