@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fit/data_keys.h"
 #include "fit/group_fit.h"
 #include "keyfit/fit/signal.h"
 #include "parallel.h"
@@ -126,34 +127,17 @@ double distance_at(const Marker& marker, std::span<const MarkerKey> keys, int f)
   return std::sqrt(squares);
 }
 
-// Where the axes' errors added up to more than the 3D bound: keys on the data at the frames
-// still over it, with the data's slopes, until none is (a key at every frame is the data).
+// Where the axes' errors added up to more than the 3D bound: keys on the data (data_keys.h).
 void key_frames_over(const Marker& marker, const Run& run, std::vector<MarkerKey>& keys) {
-  for (;;) {
+  const auto frames_over = [&](const std::vector<MarkerKey>& current) {
     std::vector<int> over;
     for (int f = run[0]; f <= run[1]; ++f) {
-      if (distance_at(marker, keys, f) > marker.bound) over.push_back(f);
+      if (distance_at(marker, current, f) > marker.bound) over.push_back(f);
     }
-    if (over.empty()) return;
-    for (int f : over) {
-      MarkerKey key;
-      key.frame = f;
-      for (int axis = 0; axis < 3; ++axis) {
-        const std::span<const double> data = marker.data[axis];
-        key.value[axis] = data[f];
-        key.in_slope[axis] = f > run[0] ? data[f] - data[f - 1] : 0.0;
-        key.out_slope[axis] = f < run[1] ? data[f + 1] - data[f] : 0.0;
-      }
-      const auto at =
-          std::lower_bound(keys.begin(), keys.end(), key.frame,
-                           [](const MarkerKey& k, double frame) { return k.frame < frame; });
-      if (at != keys.end() && at->frame == key.frame) {
-        *at = key;
-      } else {
-        keys.insert(at, key);
-      }
-    }
-  }
+    return over;
+  };
+  fit::key_frames_over(keys, run[0], run[1], frames_over,
+                       [&](int axis, int f) { return marker.data[axis][f]; });
 }
 
 // The slopes at x[at] of the natural cubic spline through (x[i], y[i]), x increasing: the

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "fit/data_keys.h"
 #include "fit/group_fit.h"
 #include "keyfit/fit/signal.h"
 #include "keyfit/metrics.h"
@@ -263,28 +264,10 @@ std::vector<int> frames_over(const Track& track, const std::vector<QuaternionKey
 // against 1102.)
 void key_frames_over(const Track& track, std::vector<QuaternionKey>& keys) {
   const int frames = static_cast<int>(track.data[0].size());
-  for (std::vector<int> over = frames_over(track, keys); !over.empty();
-       over = frames_over(track, keys)) {
-    for (int f : over) {
-      QuaternionKey key;
-      key.frame = f;
-      const int before = std::max(f - 1, 0);
-      const int after = std::min(f + 1, frames - 1);
-      for (int i = 0; i < 4; ++i) {
-        key.value[i] = track.data[i][f];
-        key.in_slope[i] = f > 0 ? track.data[i][f] - track.data[i][before] : 0.0;
-        key.out_slope[i] = f + 1 < frames ? track.data[i][after] - track.data[i][f] : 0.0;
-      }
-      const auto at =
-          std::lower_bound(keys.begin(), keys.end(), key.frame,
-                           [](const QuaternionKey& k, double frame) { return k.frame < frame; });
-      if (at != keys.end() && at->frame == key.frame) {
-        *at = key;
-      } else {
-        keys.insert(at, key);
-      }
-    }
-  }
+  fit::key_frames_over(
+      keys, 0, frames - 1,
+      [&](const std::vector<QuaternionKey>& current) { return frames_over(track, current); },
+      [&](int i, int f) { return track.data[i][f]; });
 }
 
 // The keys of the fitted tracks with the last resort applied, as they will be written: what the
