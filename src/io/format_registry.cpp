@@ -186,6 +186,15 @@ std::string FormatRegistry::clip_reader_extensions() const {
   return alternatives(extensions_where(reads_clips));
 }
 
+std::string FormatRegistry::clip_reader_extensions(bool (*also)(const FormatDescriptor&)) const {
+  std::vector<std::string> words;
+  for (const FormatDescriptor& format : formats_) {
+    if (!reads_clips(format) || !also(format)) continue;
+    words.insert(words.end(), format.extensions.begin(), format.extensions.end());
+  }
+  return words.empty() ? std::string("no format") : alternatives(words);
+}
+
 std::string FormatRegistry::skeleton_reader_extensions() const {
   return alternatives(extensions_where(reads_skeletons));
 }
@@ -221,8 +230,7 @@ std::string FormatRegistry::reduction_writer_extensions() const {
 Status register_builtin_formats(FormatRegistry& registry) {
   for (FormatDescriptor (*describe)() :
        {&bvh::descriptor, &keys_json::descriptor, &maya_anim::descriptor, &csv::descriptor,
-        &gltf::descriptor, &c3d::descriptor, &asf_amc::asf_descriptor,
-        &asf_amc::amc_descriptor}) {
+        &gltf::descriptor, &c3d::descriptor, &asf_amc::asf_descriptor, &asf_amc::amc_descriptor}) {
     if (Status added = registry.add(describe()); !added) return added;
   }
   return {};

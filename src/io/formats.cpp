@@ -59,22 +59,6 @@ Status write_quaternion_keys_as(const FormatDescriptor& format, const Quaternion
   return write_files(path, format.write_quaternion_keys(keys, path));
 }
 
-// ".amc", ".a or .b": the extensions of the clip formats that `take`.
-template <class Takes>
-std::string extensions_taking(const FormatRegistry& registry, Takes take) {
-  std::vector<std::string> words;
-  for (const FormatDescriptor& format : registry.formats()) {
-    if (!format.read_clip || !take(format)) continue;
-    for (const std::string& extension : format.extensions) words.push_back(extension);
-  }
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i > 0) out += i + 1 == words.size() ? " or " : ", ";
-    out += words[i];
-  }
-  return out.empty() ? std::string("no format") : out;
-}
-
 }  // namespace
 
 Result<Clip> read_clip(const std::filesystem::path& path, const FormatRegistry& registry) {
@@ -92,13 +76,13 @@ Result<Clip> read_clip(const std::filesystem::path& path, const ReadOptions& opt
     return Error{fmt::format(
         "{}: {} stores its own frame rate; a frame rate is given only for {}", path.string(),
         format->name,
-        extensions_taking(registry, [](const FormatDescriptor& f) { return f.takes.fps; }))};
+        registry.clip_reader_extensions([](const FormatDescriptor& f) { return f.takes.fps; }))};
   }
   if (options.skeleton && !format->takes.skeleton) {
-    return Error{fmt::format(
-        "{}: {} holds its own skeleton; a skeleton file is given only for {}", path.string(),
-        format->name,
-        extensions_taking(registry, [](const FormatDescriptor& f) { return f.takes.skeleton; }))};
+    return Error{fmt::format("{}: {} holds its own skeleton; a skeleton file is given only for {}",
+                             path.string(), format->name,
+                             registry.clip_reader_extensions(
+                                 [](const FormatDescriptor& f) { return f.takes.skeleton; }))};
   }
   ReadOptions taken = options;
   if (format->takes.skeleton) {

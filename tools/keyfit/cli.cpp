@@ -81,26 +81,6 @@ void add_input_options(CLI::App& command, InputOptions& options) {
               "HZ"));
 }
 
-namespace {
-
-// ".amc", ".a or .b": the input extensions of the formats that `take`.
-template <class Takes>
-std::string input_extensions(Takes take) {
-  std::vector<std::string> words;
-  for (const FormatDescriptor& format : builtin_formats().formats()) {
-    if (!format.read_clip || !take(format)) continue;
-    for (const std::string& extension : format.extensions) words.push_back(extension);
-  }
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i > 0) out += i + 1 == words.size() ? " or " : ", ";
-    out += words[i];
-  }
-  return out;
-}
-
-}  // namespace
-
 std::string refuse_input_options(const std::filesystem::path& input, const InputOptions& options) {
   const FormatRegistry& registry = builtin_formats();
   const FormatDescriptor* format = registry.clip_reader(input);
@@ -108,15 +88,16 @@ std::string refuse_input_options(const std::filesystem::path& input, const Input
   if (options.fps_option->count() > 0 && !format->takes.fps) {
     return fmt::format(
         "--fps applies to {} input, which stores no frame rate; {} is {}, which stores its own",
-        input_extensions([](const FormatDescriptor& f) { return f.takes.fps; }), input.string(),
-        format->name);
+        registry.clip_reader_extensions([](const FormatDescriptor& f) { return f.takes.fps; }),
+        input.string(), format->name);
   }
   if (options.skeleton_option->count() > 0) {
     if (!format->takes.skeleton) {
       return fmt::format(
           "--skeleton applies to {} input, which has no skeleton inside; {} is {}, which has its "
           "own",
-          input_extensions([](const FormatDescriptor& f) { return f.takes.skeleton; }),
+          registry.clip_reader_extensions(
+              [](const FormatDescriptor& f) { return f.takes.skeleton; }),
           input.string(), format->name);
     }
     if (!registry.skeleton_reader(options.skeleton)) {

@@ -130,6 +130,9 @@ class FormatRegistry {
 
   // Extensions for messages, in registration order: ".bvh", ".bvh or .c3d", ".a, .b or .c".
   std::string clip_reader_extensions() const;
+  // Those of the clip readers for which `also` holds too (".amc" for those that take a frame
+  // rate); "no format" when none.
+  std::string clip_reader_extensions(bool (*also)(const FormatDescriptor&)) const;
   std::string skeleton_reader_extensions() const;
   std::string keys_reader_extensions() const;
   std::string dense_writer_extensions() const;
