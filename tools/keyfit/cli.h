@@ -29,6 +29,7 @@ Command add_info_command(CLI::App& app);
 Command add_convert_command(CLI::App& app);
 Command add_sample_command(CLI::App& app);
 Command add_reduce_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 
 // Prints "keyfit: error: MESSAGE" to standard error and returns kExitFailure.
 int report_failure(const Error& error);

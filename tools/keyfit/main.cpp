@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   commands.push_back(add_convert_command(app));
   commands.push_back(add_sample_command(app));
   commands.push_back(add_reduce_command(app));
+  commands.push_back(add_compare_command(app));
 
   try {
     app.parse(argc, argv);
