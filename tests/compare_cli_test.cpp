@@ -220,7 +220,8 @@ TEST(CompareCli, UsageErrors) {
   expect_usage_error({"compare", a}, "B is required");
   expect_usage_error({"compare", a, "b.txt"},
                      "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc");
-  expect_usage_error({"compare", a, a, "--top", "-1"}, "--top: Value -1 not in range [0 - inf]");
+  expect_usage_error({"compare", a, a, "--top", "-1"},
+                     "--top: expected a number of rows, 0 or more (0: all), got -1");
   expect_usage_error({"compare", a, a, "--fps", "30"},
                      "--fps applies to .amc input, which stores no frame rate; " + a +
                          " is BVH, which stores its own");

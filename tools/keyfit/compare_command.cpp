@@ -305,7 +305,16 @@ Command add_compare_command(CLI::App& app) {
   command
       ->add_option("--top", options->top,
                    "Rows of each table, worst first; 0 for all (--json always has all)")
-      ->check(CLI::NonNegativeNumber)
+      ->type_name("N")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            int value = 0;
+            if (!CLI::detail::lexical_cast(text, value) || value < 0) {
+              return "expected a number of rows, 0 or more (0: all), got " + text;
+            }
+            return {};
+          },
+          "N"))
       ->default_val(20);
   add_input_options(*command, options->input_options);
   return {command, [options] { return run_compare(*options); }};
