@@ -288,5 +288,30 @@ TEST(CompareCli, C3dAgainstItselfCountsItsGapsInBoth) {
   EXPECT_EQ(c.at("channels"), nlohmann::json::array());
 }
 
+// --fps goes to the .amc input only (a BVH stores its own rate): an AMC converted to BVH at
+// 60 fps compares equal to it at 60 fps, and at the AMC's default 120 with a frame-time warning.
+TEST(CompareCli, FpsGoesToTheAmcInputOnly) {
+  KEYFIT_REQUIRE_MOCAP("asf-amc");
+  const std::string amc = (testing::mocap_dir("asf-amc") / "cmu_zombie.amc").string();
+  const fs::path bvh = scratch_dir() / "z.bvh";
+  const RunResult converted = run_keyfit({"convert", amc, bvh.string(), "--fps", "60"});
+  ASSERT_EQ(converted.exit_code, 0) << describe(converted);
+  const RunResult same = run_keyfit({"compare", bvh.string(), amc, "--fps", "60", "--json"});
+  ASSERT_EQ(same.exit_code, 0) << describe(same);
+  const nlohmann::json c = nlohmann::json::parse(same.out);
+  EXPECT_EQ(c.at("warnings"), nlohmann::json::array());
+  EXPECT_EQ(c.at("b").at("format"), "AMC");
+  EXPECT_EQ(c.at("b").at("length_unit"), "in");
+  EXPECT_EQ(c.at("totals").at("rotation").at("max"), 0.0);
+  EXPECT_EQ(c.at("totals").at("translation").at("max"), 0.0);
+  EXPECT_EQ(c.at("totals").at("world").at("max"), 0.0);
+  const RunResult other_rate = run_keyfit({"compare", bvh.string(), amc});
+  ASSERT_EQ(other_rate.exit_code, 0) << describe(other_rate);
+  EXPECT_NE(other_rate.out.find("warning:     frame times differ: A 0.0166666667 s (60 fps), B "
+                                "0.00833333333 s (120 fps); compared frame by frame\n"),
+            std::string::npos)
+      << other_rate.out;
+}
+
 }  // namespace
 }  // namespace keyfit
