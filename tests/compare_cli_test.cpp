@@ -313,5 +313,40 @@ TEST(CompareCli, FpsGoesToTheAmcInputOnly) {
       << other_rate.out;
 }
 
+// The same cross-check for markers: a C3D against its key file. Every marker is within its
+// tolerance at every frame both saw, with the summary's figures, and the frames the reduction
+// bridged (filled in B, gaps in A) are the gaps only in A.
+TEST(CompareCli, C3dAgainstItsKeyFileIsWithinTheMarkerTolerance) {
+  KEYFIT_REQUIRE_MOCAP("c3d");
+  const fs::path input = testing::mocap_dir("c3d") / "c3dorg_Eb015pr_intel_float.c3d";
+  const fs::path dir = scratch_dir();
+  const fs::path keys = dir / "m.json";
+  const fs::path summary = dir / "ms.json";
+  const RunResult reduced = run_keyfit(
+      {"reduce", input.string(), "-o", keys.string(), "--summary", summary.string(), "-q"});
+  ASSERT_EQ(reduced.exit_code, 0) << describe(reduced);
+  const RunResult run = run_keyfit({"compare", input.string(), keys.string(), "--json"});
+  ASSERT_EQ(run.exit_code, 0) << describe(run);
+  const nlohmann::json c = nlohmann::json::parse(run.out);
+  const nlohmann::json s = nlohmann::json::parse(read_file(summary)).at("markers");
+  ASSERT_EQ(c.at("markers").size(), s.at("markers").size());
+  int filled = 0;
+  int only_in_a = 0;
+  for (std::size_t m = 0; m < c.at("markers").size(); ++m) {
+    const auto& compared = c.at("markers")[m];
+    const auto& fitted = s.at("markers")[m];
+    SCOPED_TRACE(compared.at("marker").get<std::string>());
+    EXPECT_EQ(compared.at("marker"), fitted.at("marker"));
+    EXPECT_LE(compared.at("max").get<double>(), fitted.at("tolerance").get<double>() + 1e-9);
+    EXPECT_NEAR(compared.at("max").get<double>(), fitted.at("max").get<double>(), 1e-9);
+    EXPECT_NEAR(compared.at("rms").get<double>(), fitted.at("rms").get<double>(), 1e-9);
+    EXPECT_EQ(compared.at("frames_compared"), fitted.at("seen"));
+    filled += fitted.at("filled_frames").get<int>();
+    only_in_a += compared.at("gaps_only_in_a").get<int>();
+  }
+  EXPECT_GT(filled, 0);  // the file has a bridged gap, so the count is checked
+  EXPECT_EQ(only_in_a, filled);
+}
+
 }  // namespace
 }  // namespace keyfit
