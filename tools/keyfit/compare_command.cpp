@@ -111,6 +111,56 @@ std::string marker_name(const ClipComparison& c, int item) {
   return item < 0 ? "" : c.markers[static_cast<std::size_t>(item)].name;
 }
 
+nlohmann::ordered_json json_totals(const Inputs& in, const ClipComparison& c) {
+  nlohmann::ordered_json totals;
+  totals["rotation"] =
+      json_total(c.rotation, "channels", "max_channel", channel_label(in, c, c.rotation.max_item));
+  totals["translation"] = json_total(c.translation, "channels", "max_channel",
+                                     channel_label(in, c, c.translation.max_item));
+  totals["world"] = json_total(c.world, "joints", "max_joint", joint_name(in, c.world.max_item));
+  totals["markers"] =
+      json_total(c.marker, "markers", "max_marker", marker_name(c, c.marker.max_item));
+  totals["offset"]["max"] = c.max_offset_difference;
+  totals["offset"]["max_joint"] = c.max_offset_joint < 0
+                                      ? nlohmann::ordered_json(nullptr)
+                                      : nlohmann::ordered_json(joint_name(in, c.max_offset_joint));
+  return totals;
+}
+
+nlohmann::ordered_json json_channel(const Inputs& in, const ChannelComparison& channel) {
+  const ChannelRef ref = in.a.channel_ref(channel.channel);
+  return {{"channel", in.a.channel_label(channel.channel)},
+          {"joint", joint_name(in, ref.joint)},
+          {"type", channel_name(ref.type)},
+          {"kind", kind_name(kind_of(ref.type))},
+          {"max", channel.error.max},
+          {"rms", channel.error.rms},
+          {"max_frame", channel.error.max_frame},
+          {"a_at_max", channel.a_at_max},
+          {"b_at_max", channel.b_at_max}};
+}
+
+nlohmann::ordered_json json_joint(const Inputs& in, const JointComparison& joint) {
+  return {{"joint", joint_name(in, joint.joint)},
+          {"end_site", in.a.skeleton.joints[static_cast<std::size_t>(joint.joint)].end_site},
+          {"max", joint.error.max},
+          {"rms", joint.error.rms},
+          {"max_frame", joint.error.max_frame},
+          {"offset_difference", joint.offset_difference}};
+}
+
+nlohmann::ordered_json json_marker(const MarkerComparison& marker) {
+  return {{"marker", marker.name},
+          {"max", marker.error.max},
+          {"rms", marker.error.rms},
+          {"max_frame", marker.error.max_frame},
+          {"frames_compared", marker.frames_compared},
+          {"gaps_only_in_a", marker.gaps_only_in_a},
+          {"gaps_only_in_b", marker.gaps_only_in_b},
+          {"gaps_in_both", marker.gaps_in_both}};
+}
+
+// The keyfit.compare document (docs/compare-format.md).
 void print_json(const Inputs& in, const ClipComparison& c) {
   nlohmann::ordered_json out;
   out["format"] = "keyfit.compare";
@@ -119,52 +169,13 @@ void print_json(const Inputs& in, const ClipComparison& c) {
   out["b"] = json_input(in.options.b, in.b);
   out["frames"] = c.frames;
   out["warnings"] = c.warnings;
-  auto& totals = out["totals"];
-  totals["rotation"] =
-      json_total(c.rotation, "channels", "max_channel", channel_label(in, c, c.rotation.max_item));
-  totals["translation"] = json_total(c.translation, "channels", "max_channel",
-                                     channel_label(in, c, c.translation.max_item));
-  totals["world"] = json_total(c.world, "joints", "max_joint", joint_name(in, c.world.max_item));
-  totals["markers"] =
-      json_total(c.marker, "markers", "max_marker", marker_name(c, c.marker.max_item));
-  totals["offset"] = {{"max", c.max_offset_difference},
-                      {"max_joint", c.max_offset_joint < 0 ? nlohmann::ordered_json(nullptr)
-                                                           : nlohmann::ordered_json(joint_name(
-                                                                 in, c.max_offset_joint))}};
+  out["totals"] = json_totals(in, c);
   auto& channels = out["channels"] = nlohmann::ordered_json::array();
-  for (const ChannelComparison& channel : c.channels) {
-    const ChannelRef ref = in.a.channel_ref(channel.channel);
-    channels.push_back({{"channel", in.a.channel_label(channel.channel)},
-                        {"joint", joint_name(in, ref.joint)},
-                        {"type", channel_name(ref.type)},
-                        {"kind", kind_name(kind_of(ref.type))},
-                        {"max", channel.error.max},
-                        {"rms", channel.error.rms},
-                        {"max_frame", channel.error.max_frame},
-                        {"a_at_max", channel.a_at_max},
-                        {"b_at_max", channel.b_at_max}});
-  }
+  for (const ChannelComparison& channel : c.channels) channels.push_back(json_channel(in, channel));
   auto& joints = out["joints"] = nlohmann::ordered_json::array();
-  for (const JointComparison& joint : c.joints) {
-    joints.push_back(
-        {{"joint", joint_name(in, joint.joint)},
-         {"end_site", in.a.skeleton.joints[static_cast<std::size_t>(joint.joint)].end_site},
-         {"max", joint.error.max},
-         {"rms", joint.error.rms},
-         {"max_frame", joint.error.max_frame},
-         {"offset_difference", joint.offset_difference}});
-  }
+  for (const JointComparison& joint : c.joints) joints.push_back(json_joint(in, joint));
   auto& markers = out["markers"] = nlohmann::ordered_json::array();
-  for (const MarkerComparison& marker : c.markers) {
-    markers.push_back({{"marker", marker.name},
-                       {"max", marker.error.max},
-                       {"rms", marker.error.rms},
-                       {"max_frame", marker.error.max_frame},
-                       {"frames_compared", marker.frames_compared},
-                       {"gaps_only_in_a", marker.gaps_only_in_a},
-                       {"gaps_only_in_b", marker.gaps_only_in_b},
-                       {"gaps_in_both", marker.gaps_in_both}});
-  }
+  for (const MarkerComparison& marker : c.markers) markers.push_back(json_marker(marker));
   fmt::print("{}\n", out.dump(2));
 }
 
