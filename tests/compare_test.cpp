@@ -268,5 +268,47 @@ TEST(CompareClips, MarkerAndSkeletonMismatchesAreRefused) {
             "A has no skeleton (markers only), B has 2 joints");
 }
 
+TEST(CompareClips, JointOrderMustMatch) {
+  Clip a;
+  a.skeleton.joints = {
+      joint("Hips", -1, {0, 0, 0}, true, true), joint("Arm", 0, {0, 10, 0}, false, true),
+      joint("Arm_End", 1, {0, 5, 0}, false, false, true), joint("Leg", 0, {0, -10, 0}, false, true),
+      joint("Leg_End", 3, {0, -5, 0}, false, false, true)};
+  finalize_skeleton(a.skeleton);
+  a.frame_count = 1;
+  a.samples.assign(12, 0.0);
+  ASSERT_TRUE(validate_clip(a));
+  Clip b = a;  // the same tree, Leg listed before Arm
+  b.skeleton.joints = {a.skeleton.joints[0], a.skeleton.joints[3], a.skeleton.joints[4],
+                       a.skeleton.joints[1], a.skeleton.joints[2]};
+  b.skeleton.joints[2].parent = 1;
+  b.skeleton.joints[4].parent = 3;
+  finalize_skeleton(b.skeleton);
+  ASSERT_TRUE(validate_clip(b));
+  EXPECT_EQ(refusal(a, b), "joint 1 is Arm in A, Leg in B: the joints must come in the same order");
+}
+
+TEST(CompareClips, DifferentDeclaredUnitsGiveAWarning) {
+  Clip a = two_joint_clip(2);
+  Clip b = a;
+  a.length_unit = LengthUnit::millimetre;
+  b.length_unit = LengthUnit::centimetre;
+  const ClipComparison c = compared(a, b);
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_EQ(c.warnings[0],
+            "length units differ: A declares mm, B cm; lengths are compared as the files store "
+            "them");
+  b.length_unit.reset();  // only two declared units that differ give a warning
+  EXPECT_TRUE(compared(a, b).warnings.empty());
+}
+
+TEST(CompareClips, InvalidClipIsRefusedNotRead) {
+  const Clip a = two_joint_clip(3);
+  Clip b = a;
+  b.samples.pop_back();  // one sample short of 9 channels x 3 frames
+  const std::string message = refusal(a, b);
+  EXPECT_EQ(message.rfind("B: ", 0), 0u) << message;
+}
+
 }  // namespace
 }  // namespace keyfit
