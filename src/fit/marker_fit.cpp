@@ -85,16 +85,21 @@ Marker marker_of(const ClipFitState& state, int m, const std::vector<Run>& runs)
   return marker;
 }
 
+// The smoothed slope estimate's kernel, the same for every run: built once (thread-safe).
+const Kernel& slope_kernel() {
+  static const Kernel kernel = derivative_kernel(gaussian_kernel(2.0));
+  return kernel;
+}
+
 // The keys of one run, fitted to its frames alone.
 std::vector<MarkerKey> fit_run(const Marker& marker, const Run& run,
                                const SelectionOptions& selection, double floor) {
   const int length = run[1] - run[0] + 1;
-  const Kernel slope_kernel = derivative_kernel(gaussian_kernel(2.0));
   std::array<std::vector<double>, 3> priors;
   std::vector<ChannelTarget> targets;
   for (int axis = 0; axis < 3; ++axis) {
     const std::span<const double> data = marker.data[axis].subspan(run[0], length);
-    priors[axis] = filter(slope_kernel, data);
+    priors[axis] = filter(slope_kernel(), data);
     targets.push_back({data,
                        marker.tolerance[axis],
                        marker.jitter[axis],
