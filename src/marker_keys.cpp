@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include "vector_key_checks.h"
+
 namespace keyfit {
 namespace {
 
@@ -18,19 +20,7 @@ Status check_span(const MarkerSpan& span, int frame_count, const std::string& wh
     return Error{fmt::format("{}: its keys must start at frame {} and end at frame {}", what,
                              span.first, span.last)};
   }
-  for (std::size_t k = 0; k < span.keys.size(); ++k) {
-    const MarkerKey& key = span.keys[k];
-    if (k > 0 && !(key.frame > span.keys[k - 1].frame)) {
-      return Error{fmt::format("{} key {}: frames must increase", what, k)};
-    }
-    for (int i = 0; i < 3; ++i) {
-      if (!std::isfinite(key.value[i]) || !std::isfinite(key.in_slope[i]) ||
-          !std::isfinite(key.out_slope[i])) {
-        return Error{fmt::format("{} key {}: a number is not finite", what, k)};
-      }
-    }
-  }
-  return {};
+  return check_vector_keys(span.keys, frame_count, what);
 }
 
 }  // namespace

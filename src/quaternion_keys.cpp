@@ -6,31 +6,10 @@
 #include <cmath>
 
 #include "keyfit/kinematics.h"
+#include "vector_key_checks.h"
 
 namespace keyfit {
 namespace {
-
-template <int N>
-Status check_track(const std::vector<VectorKey<N>>& keys, int frame_count,
-                   const std::string& what) {
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    const VectorKey<N>& key = keys[k];
-    if (!std::isfinite(key.frame) || key.frame < 0 || key.frame > frame_count - 1) {
-      return Error{
-          fmt::format("{} key {}: frame {} outside 0 to {}", what, k, key.frame, frame_count - 1)};
-    }
-    if (k > 0 && !(key.frame > keys[k - 1].frame)) {
-      return Error{fmt::format("{} key {}: frames must increase", what, k)};
-    }
-    for (int i = 0; i < N; ++i) {
-      if (!std::isfinite(key.value[i]) || !std::isfinite(key.in_slope[i]) ||
-          !std::isfinite(key.out_slope[i])) {
-        return Error{fmt::format("{} key {}: a number is not finite", what, k)};
-      }
-    }
-  }
-  return {};
-}
 
 Status check_rotations(const std::vector<QuaternionKey>& keys, const std::string& what) {
   for (std::size_t k = 0; k < keys.size(); ++k) {
@@ -104,9 +83,10 @@ Status validate_quaternion_keys(const QuaternionKeys& keys) {
       return Error{fmt::format("{}: a translation track on a joint without position", joint.name)};
     }
     const std::string rotation = joint.name + " rotation";
-    if (Status ok = check_track(track.rotation, keys.frame_count, rotation); !ok) return ok;
+    if (Status ok = check_vector_keys(track.rotation, keys.frame_count, rotation); !ok) return ok;
     if (Status ok = check_rotations(track.rotation, rotation); !ok) return ok;
-    if (Status ok = check_track(track.translation, keys.frame_count, joint.name + " translation");
+    if (Status ok =
+            check_vector_keys(track.translation, keys.frame_count, joint.name + " translation");
         !ok) {
       return ok;
     }
