@@ -55,9 +55,29 @@ if(KEYFIT_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The HTML report's page, script and style (src/io/report/), embedded into the library as
+# string literals (cmake/embed_text.cmake) so that the report needs no file at run time.
+set(KEYFIT_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(KEYFIT_REPORT_ASSETS "")
+foreach(asset IN ITEMS html:kReportPage css:kReportStyle js:kReportScript)
+  string(REPLACE ":" ";" asset "${asset}")
+  list(GET asset 0 extension)
+  list(GET asset 1 name)
+  set(source ${CMAKE_CURRENT_SOURCE_DIR}/src/io/report/report.${extension})
+  set(header ${KEYFIT_GENERATED_DIR}/keyfit_report_${extension}.h)
+  add_custom_command(OUTPUT ${header}
+                     COMMAND ${CMAKE_COMMAND} -DINPUT=${source} -DOUTPUT=${header} -DNAME=${name}
+                             -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+                     DEPENDS ${source} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_text.cmake
+                     COMMENT "Embedding src/io/report/report.${extension}" VERBATIM)
+  list(APPEND KEYFIT_REPORT_ASSETS ${header})
+endforeach()
+
 # The library: everything but the command-line driver.
 file(GLOB_RECURSE KEYFIT_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(keyfit_core STATIC ${KEYFIT_SOURCES})
+add_library(keyfit_core STATIC ${KEYFIT_SOURCES} ${KEYFIT_REPORT_ASSETS})
+# Only the report's page includes them.
+set_property(SOURCE src/io/report_html.cpp APPEND PROPERTY INCLUDE_DIRECTORIES ${KEYFIT_GENERATED_DIR})
 add_library(keyfit::keyfit ALIAS keyfit_core)
 target_include_directories(keyfit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>

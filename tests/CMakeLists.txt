@@ -73,3 +73,17 @@ if(NOT KEYFIT_SANITIZE)
                    ${KEYFIT_MOCAP_DIR}/bvh)
   set_tests_properties(Clients.BlenderImportsGltf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# The HTML report in a real browser: `reduce --report` opened in headless Chromium through
+# playwright-core (tests/clients/report_check.mjs): no console error, no network request, the
+# player and the plots drawn, the scrubber moving the figure, the page's curves equal to
+# keyfit's; screenshots go to build/tests/artifacts/. Registered when Node.js,
+# clients/node_modules and Debian's chromium are there.
+if(KEYFIT_NODE AND EXISTS ${PROJECT_SOURCE_DIR}/clients/node_modules/playwright-core
+   AND EXISTS /usr/bin/chromium AND NOT KEYFIT_SANITIZE)
+  add_test(NAME Clients.ReportInChromium
+           COMMAND ${KEYFIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/clients/report_check.mjs
+                   $<TARGET_FILE:keyfit> ${PROJECT_SOURCE_DIR}/clients
+                   ${CMAKE_CURRENT_BINARY_DIR}/artifacts ${KEYFIT_MOCAP_DIR})
+  set_tests_properties(Clients.ReportInChromium PROPERTIES TIMEOUT 300)
+endif()

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -10,6 +11,7 @@
 #include "cli.h"
 #include "keyfit/io/file.h"
 #include "keyfit/io/formats.h"
+#include "keyfit/io/report_html.h"
 #include "keyfit/io/summary_json.h"
 #include "keyfit/reduce.h"
 
@@ -20,6 +22,7 @@ struct ReduceOptions {
   std::string input;
   std::vector<std::string> outputs;
   std::string summary;  // --summary FILE.json; empty when not asked
+  std::string report;   // --report FILE.html; empty when not asked
   std::string method = "default";
   ReduceSettings settings;
   std::string keys = "channel";
@@ -227,6 +230,13 @@ Status can_create(const std::string& output) {
   return {};
 }
 
+Status write_report(const Reduction& reduction, const report_html::ReportInput& input,
+                    const std::string& output) {
+  Result<std::string> page = report_html::format(reduction, input);
+  if (!page) return page.error();
+  return write_file_atomically(output, *page);
+}
+
 int run_reduce(ReduceOptions options) {
   // An option the chosen method does not read is a mistake to report, not to ignore.
   const bool paper_method = options.method == "paper";
@@ -246,7 +256,9 @@ int run_reduce(ReduceOptions options) {
     if (!format) return report_usage_error(format.error().message, "reduce");
     formats.push_back(*format);
   }
-  const KeyForms forms = forms_for(formats);
+  KeyForms forms = forms_for(formats);
+  // The report shows the Euler keys' curves, so it needs them even when only glTF is written.
+  if (!options.report.empty()) forms.euler = true;
   if (paper_method && forms.quaternion) {
     for (std::size_t i = 0; i < formats.size(); ++i) {
       if (reduction_keys(*formats[i]) != ReductionKeys::quaternion) continue;
@@ -259,6 +271,7 @@ int run_reduce(ReduceOptions options) {
   }
   std::vector<std::string> written_files = options.outputs;
   if (!options.summary.empty()) written_files.push_back(options.summary);
+  if (!options.report.empty()) written_files.push_back(options.report);
   if (std::string refusal = refuse_outputs(options.input, written_files); !refusal.empty()) {
     return report_usage_error(refusal, "reduce");
   }
@@ -305,7 +318,9 @@ int run_reduce(ReduceOptions options) {
   for (std::size_t i = 0; i < written_files.size(); ++i) {
     const std::string& output = written_files[i];
     Status written;
-    if (i == options.outputs.size()) {
+    if (i >= options.outputs.size() && output == options.report) {
+      written = write_report(reduction, {options.input, outputs}, output);
+    } else if (i >= options.outputs.size()) {
       written =
           write_file_atomically(output, summary_json::format(reduction, options.input, outputs));
     } else {
@@ -491,6 +506,21 @@ Command add_reduce_command(CLI::App& app) {
                    "Also write the run's figures (per channel, per kind, per joint) as a JSON "
                    "summary (docs/summary-format.md)")
       ->type_name("FILE.json");
+  command
+      ->add_option("--report", options->report,
+                   "Also write an HTML report: the summary, a stick-figure player of the data and "
+                   "the fitted motion with each joint's error, and every channel's data, curve, "
+                   "keys and residual, worst first; one self-contained file")
+      ->type_name("FILE.html")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            std::string extension = std::filesystem::path(text).extension().string();
+            std::transform(extension.begin(), extension.end(), extension.begin(),
+                           [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+            if (extension == ".html") return {};
+            return "expected a file name ending in .html, got " + text;
+          },
+          "FILE.html"));
   command->add_flag("-q,--quiet", options->quiet,
                     "Print the summary without the channel (or marker) table");
   for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);

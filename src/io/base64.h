@@ -1,0 +1,18 @@
+// Base64 (RFC 4648, with padding) of bytes and of number arrays, for data embedded in text
+// formats (the HTML report).
+#pragma once
+
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace keyfit::io {
+
+std::string base64(std::string_view bytes);
+
+// The numbers as little-endian IEEE floats (float32 rounds each value), then base64.
+std::string base64_float32(std::span<const double> values);
+std::string base64_float64(std::span<const double> values);
+
+}  // namespace keyfit::io
