@@ -17,7 +17,8 @@ echo
 echo "== keyfit reduce, default method: an automatic tolerance from each channel's jitter"
 echo "   (one run, each output the keys it needs: Euler keys for .json and .anim, quaternions for .glb)"
 ./build/keyfit reduce "$out/walk.bvh" -o "$out/walk.keys.json" -o "$out/walk.glb" \
-  -o "$out/walk.anim" -o "$out/walk.reduced.bvh" --summary "$out/walk.summary.json" --quiet
+  -o "$out/walk.anim" -o "$out/walk.reduced.bvh" --summary "$out/walk.summary.json" \
+  --report "$out/walk.report.html" --quiet
 echo
 echo "== keyfit convert: every frame of the sample as glTF, for comparison"
 ./build/keyfit convert "$out/walk.bvh" "$out/walk.dense.glb"
@@ -38,6 +39,8 @@ echo "  walk.dense.glb           every frame as glTF, to compare size: $(stat -c
 echo "  walk.anim                the keys for Maya's animImport (docs/maya-anim.md)"
 echo "  walk.keys.json           keys of the default method (docs/key-file-format.md)"
 echo "  walk.summary.json        that run's figures per channel, kind and joint (docs/summary-format.md)"
+echo "  walk.report.html         that run as a page to open in a browser (works offline): the summary,"
+echo "                           a stick-figure player of data and fit, every channel's curve and keys"
 echo "  walk.reduced.bvh         those keys evaluated at every original frame"
 echo "  walk.tol05.keys.json     keys within 0.5 degrees / 0.5 units"
 echo "  walk.paper.keys.json     keys of the paper's method, and walk.paper.bvh its curves"

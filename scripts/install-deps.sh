@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs keyfit's build and test dependencies from Debian 12's archive (run as root).
-# blender is for the glTF check in a real client (tests/clients/blender_check.sh); clang-14
+# blender is for the glTF check in a real client (tests/clients/blender_check.sh); chromium
+# for the HTML report's check in a browser (tests/clients/report_check.mjs); clang-14
 # and libclang-rt-14-dev (libFuzzer's runtime, of the same version) for the fuzz targets
 # (scripts/fuzz.sh).
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-          libgtest-dev libbenchmark-dev nodejs npm blender python3-numpy clang-14
+          libgtest-dev libbenchmark-dev nodejs npm blender python3-numpy chromium clang-14
           libclang-rt-14-dev)
 # blender runs the glTF client check; its glTF importer needs python3-numpy, which the
 # package only recommends.

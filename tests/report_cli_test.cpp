@@ -88,6 +88,11 @@ TEST(ReportCli, GltfOnlyRunStillFitsTheReportsKeys) {
   EXPECT_TRUE(data.at("summary").contains("quaternion"));
   EXPECT_EQ(data.at("summary").at("settings").at("forms"),
             nlohmann::json::array({"euler", "quaternion"}));
+  // The glTF keys are those of a run without the report.
+  const RunResult alone =
+      run_keyfit({"reduce", input.string(), "-o", (dir / "alone.glb").string(), "-q"});
+  ASSERT_EQ(alone.exit_code, 0) << describe(alone);
+  EXPECT_EQ(read_file(dir / "w.glb"), read_file(dir / "alone.glb"));
 }
 
 void expect_refused(const std::vector<std::string>& arguments, int status,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -154,7 +155,16 @@ TEST(ReportHtml, DataReadBackToTheReduction) {
   const std::size_t joints = target.skeleton.joints.size();
   ASSERT_EQ(data.at("joints").size(), joints);
   for (std::size_t j = 0; j < joints; ++j) {
-    EXPECT_EQ(data.at("joints")[j].at("parent"), target.skeleton.joints[j].parent);
+    const Joint& joint = target.skeleton.joints[j];
+    const nlohmann::json& embedded = data.at("joints")[j];
+    EXPECT_EQ(embedded.at("parent"), joint.parent);
+    EXPECT_EQ((embedded.at("offset").get<std::array<double, 3>>()), joint.offset);
+    EXPECT_EQ(embedded.at("channel_offset"), joint.channel_offset);
+    EXPECT_EQ(embedded.at("rotation_order").get<RotationOrder>(), joint.rotation_order);
+    ASSERT_EQ(embedded.at("channels").size(), joint.channels.size());
+    for (std::size_t n = 0; n < joint.channels.size(); ++n) {
+      EXPECT_EQ(embedded.at("channels")[n], channel_name(joint.channels[n]));
+    }
   }
   ASSERT_EQ(data.at("channels").size(), static_cast<std::size_t>(target.channel_count()));
   for (int c = 0; c < target.channel_count(); ++c) {
@@ -177,24 +187,27 @@ TEST(ReportHtml, DataReadBackToTheReduction) {
     EXPECT_EQ(numbers[at + 3], last.in.value);
     EXPECT_EQ(numbers[at + 4], last.out.frame);
   }
-  // World positions, frame-major: those of forward kinematics, data and fitted.
-  const std::vector<float> data_positions = floats(data.at("positions").at("data"));
-  const std::vector<float> fitted_positions = floats(data.at("positions").at("fitted"));
-  ASSERT_EQ(data_positions.size(), 3 * joints * target.frame_count);
-  ASSERT_EQ(fitted_positions.size(), data_positions.size());
-  const int frame = target.frame_count / 2;
-  std::vector<Eigen::Vector3d> world;
-  joint_positions(target, frame, world);
+  // keyfit's world positions at the first, middle and last frames, which the browser test
+  // compares with the page's own forward kinematics.
+  const nlohmann::json& check = data.at("check_positions");
+  const std::vector<int> frames = {0, target.frame_count / 2, target.frame_count - 1};
+  EXPECT_EQ(check.at("frames").get<std::vector<int>>(), frames);
+  ASSERT_EQ(check.at("data").size(), 3 * 3 * joints);
+  ASSERT_EQ(check.at("fitted").size(), 3 * 3 * joints);
   const Clip fitted = sample_reduction(reduction);
+  std::vector<Eigen::Vector3d> world;
   std::vector<Eigen::Vector3d> fitted_world;
-  joint_positions(fitted, frame, fitted_world);
+  joint_positions(target, frames[1], world);
+  joint_positions(fitted, frames[1], fitted_world);
   for (std::size_t j = 0; j < joints; ++j) {
     for (int axis = 0; axis < 3; ++axis) {
-      const std::size_t i = 3 * (frame * joints + j) + axis;
-      EXPECT_EQ(data_positions[i], static_cast<float>(world[j][axis])) << j;
-      EXPECT_EQ(fitted_positions[i], static_cast<float>(fitted_world[j][axis])) << j;
+      const std::size_t i = 3 * (joints + j) + axis;
+      EXPECT_EQ(check.at("data")[i], world[j][axis]) << j;
+      EXPECT_EQ(check.at("fitted")[i], fitted_world[j][axis]) << j;
     }
   }
+  // The fitted positions are the curves', not the data's.
+  EXPECT_NE(check.at("fitted"), check.at("data"));
   EXPECT_EQ(data.at("markers").size(), 0u);
 }
 
@@ -241,7 +254,7 @@ TEST(ReportHtml, ShowsMarkersWithTheirGaps) {
   const nlohmann::json data = embedded_data(page_of(reduction, "optotrak.c3d"));
   EXPECT_EQ(data.at("up"), "z");
   EXPECT_EQ(data.at("joints").size(), 0u);
-  EXPECT_FALSE(data.contains("positions"));
+  EXPECT_FALSE(data.contains("check_positions"));
   const int markers = target.markers.count();
   ASSERT_GT(markers, 0);
   ASSERT_EQ(data.at("markers").size(), static_cast<std::size_t>(markers));

@@ -20,26 +20,34 @@ std::string joint_label(const Skeleton& skeleton, int j) {
   return skeleton.joints[joint.parent].name + "_End";
 }
 
+// What the page's forward kinematics needs (kinematics.h's convention).
 Json joints_json(const Skeleton& skeleton) {
   Json joints = Json::array();
   for (int j = 0; j < static_cast<int>(skeleton.joints.size()); ++j) {
+    const Joint& joint = skeleton.joints[j];
+    Json channels = Json::array();
+    for (ChannelType type : joint.channels) channels.push_back(channel_name(type));
     joints.push_back({{"name", joint_label(skeleton, j)},
-                      {"parent", skeleton.joints[j].parent},
-                      {"end_site", skeleton.joints[j].end_site}});
+                      {"parent", joint.parent},
+                      {"end_site", joint.end_site},
+                      {"offset", joint.offset},
+                      {"channels", std::move(channels)},
+                      {"channel_offset", joint.channel_offset},
+                      {"rotation_order", joint.rotation_order}});
   }
   return joints;
 }
 
-// Every joint's world position at every frame, frame-major, as float32.
-std::string world_positions(const Clip& clip) {
-  std::vector<double> all;
-  all.reserve(3 * clip.skeleton.joints.size() * static_cast<std::size_t>(clip.frame_count));
+// Every joint's world position at a few frames, x y z joint by joint, for the page's tests:
+// the page computes the positions at every frame itself, which keeps the file small.
+Json world_positions(const Clip& clip, const std::vector<int>& frames) {
+  Json all = Json::array();
   std::vector<Eigen::Vector3d> world;
-  for (int f = 0; f < clip.frame_count; ++f) {
+  for (int f : frames) {
     joint_positions(clip, f, world);
     for (const Eigen::Vector3d& p : world) all.insert(all.end(), {p.x(), p.y(), p.z()});
   }
-  return io::base64_float32(all);
+  return all;
 }
 
 std::string key_data(const std::vector<Key>& keys) {
@@ -140,8 +148,10 @@ nlohmann::ordered_json report_data(const Reduction& reduction, const ReportInput
                {"summary", Json::parse(summary_json::format(reduction, input.name, input.outputs))},
                {"joints", joints_json(clip.skeleton)}};
   if (!clip.skeleton.joints.empty()) {
-    data["positions"] = {{"data", world_positions(clip)},
-                         {"fitted", world_positions(sample_reduction(reduction))}};
+    const std::vector<int> frames = {0, clip.frame_count / 2, clip.frame_count - 1};
+    data["check_positions"] = {{"frames", frames},
+                               {"data", world_positions(clip, frames)},
+                               {"fitted", world_positions(sample_reduction(reduction), frames)}};
   }
   Json channels = Json::array();
   for (int c = 0; c < clip.channel_count(); ++c)

@@ -3,9 +3,11 @@
 //   {"format": "keyfit.report", "version": 1, "input", "frames", "frame_time",
 //    "unit": length unit name or "units", "up": "y" (skeletons, BVH's convention) or "z"
 //    (markers only, C3D's), "summary": the summary file's document (summary_json.h),
-//    "joints": [{"name", "parent", "end_site"}],
-//    "positions": {"data", "fitted"}: world positions, frame by frame, joint by joint, x y z
-//      (float32; joint_positions of the data and of sample_reduction),
+//    "joints": [{"name", "parent", "end_site", "offset", "channels": ["Xposition", ...],
+//      "channel_offset", "rotation_order": axes}], from which the page computes the world
+//      positions of the data and of the curves (kinematics.h's convention),
+//    "check_positions": {"frames": [0, middle, last], "data", "fitted"}: keyfit's own world
+//      positions at those frames (x y z joint by joint, plain numbers), for tests of the page,
 //    "channels": [{"label", "joint", "channel", "kind", "unit", "jitter", "tolerance", "keys",
 //      "rms", "max", "max_frame", "data": the samples (float32, one per frame),
 //      "key_data": per key frame, value, in.frame, in.value, out.frame, out.value (float64)}],

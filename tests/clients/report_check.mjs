@@ -155,6 +155,7 @@ async function checkReport(browser, report, csvFile, name, screenshot) {
 
   // The wheel zooms the channel plot in time.
   const plotBefore = await pixelsOf(page, 'channel-plot');
+  await page.locator('#channel-plot').scrollIntoViewIfNeeded();
   const box = await page.locator('#channel-plot').boundingBox();
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 3);
   await page.mouse.wheel(0, -600);
@@ -162,10 +163,33 @@ async function checkReport(browser, report, csvFile, name, screenshot) {
   check(changedPixels(plotBefore, plotAfter) > 500, `${name}: the wheel did not zoom the channel plot`);
 
   const curves = await compareCurves(page, readCsv(csvFile), name);
+  // The page's forward kinematics against keyfit's at the frames the report holds for it: the
+  // data's from float32 samples (so to 1e-5 of the figure's size), the curves' exactly.
+  const fk = await page.evaluate(() => {
+    const report = window.keyfitReport, check = report.data.check_positions;
+    if (!check) return null;
+    const worst = { data: 0, fitted: 0 };
+    let size = 1;
+    for (const v of check.data) size = Math.max(size, Math.abs(v));
+    check.frames.forEach((frame, k) => {
+      for (const which of ['data', 'fitted']) {
+        const mine = report.positions(which, frame);
+        const theirs = check[which].slice(k * mine.length, (k + 1) * mine.length);
+        mine.forEach((v, i) => { worst[which] = Math.max(worst[which], Math.abs(v - theirs[i]) / size); });
+      }
+    });
+    return worst;
+  });
+  if (fk) {
+    check(fk.data < 1e-5, `${name}: the page's world positions of the data differ from keyfit's by ${fk.data} of the figure's size`);
+    check(fk.fitted < 1e-12, `${name}: the page's world positions of the curves differ from keyfit's by ${fk.fitted} of the figure's size`);
+  }
   // Back to the opening view for the picture.
   await page.evaluate(() => document.getElementById('reset-zoom').click());
   await page.screenshot({ path: screenshot, fullPage: true });
-  console.log(`${name}: drawn, scrubbed, zoomed; ${curves.compared} curve values equal keyfit's (worst relative difference ${curves.worst.toExponential(2)}); screenshot ${screenshot}`);
+  console.log(`${name}: drawn, scrubbed, zoomed; ${curves.compared} curve values equal keyfit's (worst relative difference ${curves.worst.toExponential(2)})` +
+    (fk ? `; world positions within ${fk.data.toExponential(2)} (data) and ${fk.fitted.toExponential(2)} (curves) of the figure's size` : '') +
+    `; screenshot ${screenshot}`);
   await page.close();
 }
 

@@ -126,20 +126,72 @@
   const unit = data.unit;
   const summary = data.summary;
 
-  function buildFigure() {
+  // Forward kinematics as keyfit's kinematics.h does it: local = translate(offset with each
+  // position channel's axis replaced) * R_first * R_second * R_third (the listed order).
+  function axisRotation(axis, degrees) {
+    const r = degrees * Math.PI / 180, c = Math.cos(r), s = Math.sin(r);
+    if (axis === 0) return [1, 0, 0, 0, c, -s, 0, s, c];
+    if (axis === 1) return [c, 0, s, 0, 1, 0, -s, 0, c];
+    return [c, -s, 0, s, c, 0, 0, 0, 1];
+  }
+  function multiply(a, b) {
+    const out = new Array(9);
+    for (let i = 0; i < 3; ++i) {
+      for (let j = 0; j < 3; ++j) out[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+    }
+    return out;
+  }
+  const AXIS = { X: 0, Y: 1, Z: 2 };
+  function posesAt(valueOf, frame, out, base) {
+    const rotations = [];
+    data.joints.forEach((joint, j) => {
+      const t = joint.offset.slice();
+      const degrees = [0, 0, 0];
+      let rotates = false;
+      joint.channels.forEach((name, n) => {
+        const value = valueOf(joint.channel_offset + n)[frame];
+        if (name.endsWith('position')) t[AXIS[name[0]]] = value;
+        else { degrees[AXIS[name[0]]] = value; rotates = true; }
+      });
+      const order = joint.rotation_order;
+      let local = [1, 0, 0, 0, 1, 0, 0, 0, 1];
+      if (rotates) {
+        local = multiply(multiply(axisRotation(order[0], degrees[order[0]]), axisRotation(order[1], degrees[order[1]])),
+          axisRotation(order[2], degrees[order[2]]));
+      }
+      const i = base + 3 * j;
+      if (joint.parent < 0) {
+        rotations.push(local);
+        out[i] = t[0]; out[i + 1] = t[1]; out[i + 2] = t[2];
+      } else {
+        const r = rotations[joint.parent], p = base + 3 * joint.parent;
+        out[i] = out[p] + r[0] * t[0] + r[1] * t[1] + r[2] * t[2];
+        out[i + 1] = out[p + 1] + r[3] * t[0] + r[4] * t[1] + r[5] * t[2];
+        out[i + 2] = out[p + 2] + r[6] * t[0] + r[7] * t[1] + r[8] * t[2];
+        rotations.push(multiply(r, local));
+      }
+    });
+  }
+  function worldPositions(valueOf) {
+    const count = data.joints.length, out = new Float64Array(frames * count * 3);
+    for (let f = 0; f < frames; ++f) posesAt(valueOf, f, out, 3 * f * count);
+    return out;
+  }
+
+  function buildFigure(series) {
     const figure = { names: [], parents: [], data: null, fitted: null, error: null, skeleton: false };
     if (data.joints.length > 0) {
       figure.skeleton = true;
       figure.names = data.joints.map((j) => j.name);
       figure.parents = data.joints.map((j) => j.parent);
-      figure.data = float32s(data.positions.data);
-      figure.fitted = float32s(data.positions.fitted);
+      figure.data = worldPositions((c) => series.channelData[c]);
+      figure.fitted = worldPositions((c) => series.channelCurve[c]);
     } else {
       const m = data.markers.length;
       figure.names = data.markers.map((marker) => marker.name);
       figure.parents = figure.names.map(() => -1);
       figure.data = float32s(data.marker_data);
-      figure.fitted = new Float32Array(frames * m * 3);
+      figure.fitted = new Float64Array(frames * m * 3);
       data.markers.forEach((marker, i) => {
         for (let f = 0; f < frames; ++f) {
           for (let axis = 0; axis < 3; ++axis) {
@@ -178,9 +230,15 @@
   // Every plotted series: a joint's channel, or one axis of a marker.
   function buildSeries() {
     const series = [];
+    series.channelData = [];
+    series.channelCurve = [];
     data.channels.forEach((channel) => {
       const values = float32s(channel.data);
       const keys = float64s(channel.key_data);
+      const curveAtFrames = new Float64Array(frames);
+      for (let f = 0; f < frames; ++f) curveAtFrames[f] = evaluateCurve(keys, f);
+      series.channelData.push(values);
+      series.channelCurve.push(curveAtFrames);
       const rotation = channel.kind === 'rotation';
       series.push({
         label: channel.label, owner: channel.joint, unit: channel.unit, rotation: rotation,
@@ -218,8 +276,10 @@
     });
     // Worst first: the largest error as a share of the tolerance (of the jitter without one).
     for (const s of series) s.score = s.max / (s.tolerance > 0 ? s.tolerance : (s.jitter > 0 ? s.jitter : 1));
-    series.sort((a, b) => b.score - a.score);
-    return series;
+    const ranked = series.slice().sort((a, b) => b.score - a.score);
+    ranked.channelData = series.channelData;
+    ranked.channelCurve = series.channelCurve;
+    return ranked;
   }
   function markerKeyPoints(spans, axis) {
     const out = [];
@@ -242,8 +302,8 @@
     marker.spansDecoded = marker.spans.map((span) => ({ first: span.first, last: span.last,
       keys: float64s(span.key_data) }));
   }
-  const figure = buildFigure();
   const series = buildSeries();
+  const figure = buildFigure(series);
   const state = { frame: 0, playing: false, speed: 1, selected: -1, seriesIndex: 0,
     view: [0, Math.max(1, frames - 1)] };
 
@@ -267,7 +327,8 @@
         run.push(['Rotation tolerance', toleranceText(st.rotation_tolerance, 'deg', auto)]);
         run.push(['Translation tolerance', toleranceText(st.translation_tolerance, unit, auto)]);
         run.push(['Joint tolerance', toleranceText(st.joint_tolerance, unit + ' (world space)', 'not used')]);
-        run.push(['Key times', st.keys + ', curve ' + st.curve]);
+        run.push(['Keys', 'times per ' + st.keys + '; curve ' + (st.curve === 'weighted'
+          ? 'weighted (free time handles)' : 'hermite (time handles at a third of the key interval)')]);
       }
       if (data.markers.length) {
         run.push(['Marker tolerance', toleranceText(st.marker_tolerance, unit + ' (3D)', 'automatic (per marker, from its jitter)')]);
@@ -276,14 +337,15 @@
       const filters = [];
       if (st.lowpass_hz) filters.push('low-pass ' + fmt(st.lowpass_hz) + ' Hz, order ' + st.lowpass_order);
       if (st.despike) filters.push('despiked (' + s.method_figures.despiked + ' samples)');
-      run.push(['Before fitting', filters.length ? filters.join('; ') : 'nothing (the data as read, rotations unwrapped)']);
+      run.push(['Before fitting', filters.length ? filters.join('; ')
+        : 'nothing: the data as read' + (data.channels.length ? ', rotations unwrapped' : '')]);
     }
     run.push(['Fitting time', fmt(s.seconds) + ' s']);
     for (const output of s.outputs || []) run.push(['Output', output.file + ' (' + output.format + ', ' + output.keys + ')']);
 
     const rows = [];
     const t = s.totals;
-    if (t) {
+    if (t && t.rotation.channels + t.translation.channels > 0) {
       rows.push(['all channels', t.rotation.channels + t.translation.channels, t.samples, t.keys, percent(t.keys, t.samples), '', '']);
       for (const [name, kind, u] of [['rotation', t.rotation, 'deg'], ['translation', t.translation, unit]]) {
         if (kind.channels > 0) {
@@ -355,7 +417,7 @@
   }
   function projector(width, height, centre) {
     const cy = Math.cos(camera.yaw), sy = Math.sin(camera.yaw), cp = Math.cos(camera.pitch), sp = Math.sin(camera.pitch);
-    const distance = 2.6 * clipSize / camera.zoom, focal = 1.1 * Math.min(width, height);
+    const distance = 1.9 * clipSize / camera.zoom, focal = 1.1 * Math.min(width, height);
     return (v) => {
       const x = v[0] - centre[0], y = v[1] - centre[1], z = v[2] - centre[2];
       const x1 = cy * x - sy * z, z1 = sy * x + cy * z;
@@ -459,7 +521,7 @@
     const bar = element('div', { class: 'colour-bar' });
     bar.style.background = 'linear-gradient(to top, ' + [0, 0.25, 0.5, 0.75, 1].map(errorColour).join(', ') + ')';
     const labels = element('div', { class: 'bar-labels' }, [
-      element('span', {}, [fmt(top, 3) + ' ' + unit + (figure.tolerance ? '' : '+')]),
+      element('span', {}, [fmt(top, 3) + ' ' + unit]),
       element('span', {}, [fmt(top / 2, 3)]), element('span', {}, ['0'])]);
     document.getElementById('player-legend').replaceChildren(
       element('div', {}, [element('b', {}, ['World-space error'])]),
@@ -475,6 +537,11 @@
     drawChannelPlot();
   }
   function startPlayer() {
+    if (!figure.skeleton) {
+      document.getElementById('player-hint').textContent = 'Drag to orbit, wheel to zoom, click a ' +
+        'marker to follow it. Grey: the data; coloured: the fitted curves, each marker by its 3D ' +
+        'error at this frame (grey where the marker is not seen). Markers only: no skeleton.';
+    }
     const scrubber = document.getElementById('scrubber');
     scrubber.max = String(frames - 1);
     scrubber.addEventListener('input', () => setFrame(Number(scrubber.value)));
@@ -541,7 +608,7 @@
 
   // ---- error over time ------------------------------------------------------------------
   const errorCanvas = document.getElementById('error-plot');
-  const margin = { left: 72, right: 16, top: 12, bottom: 34 };
+  const margin = { left: 78, right: 16, top: 26, bottom: 34 };
   function frameAxis(ctx, x0, x1, y, f0, f1, width) {
     ctx.fillStyle = '#2d3748'; ctx.font = '12px system-ui, sans-serif'; ctx.textAlign = 'center';
     const fps = 1 / data.frame_time;
@@ -552,11 +619,11 @@
     }
     ctx.textAlign = 'left';
   }
-  function valueAxis(ctx, x, top, bottom, lo, hi, label) {
+  function valueAxis(ctx, x, right, top, bottom, lo, hi, label) {
     ctx.fillStyle = '#2d3748'; ctx.font = '12px system-ui, sans-serif'; ctx.textAlign = 'right';
     for (const v of ticks(lo, hi, Math.max(2, (bottom - top) / 36))) {
       const y = bottom - (v - lo) / (hi - lo) * (bottom - top);
-      ctx.fillStyle = '#eef0f3'; ctx.fillRect(x, y, 100000, 1);
+      ctx.fillStyle = '#e6e9ee'; ctx.fillRect(x, y, right - x, 1);
       ctx.fillStyle = '#2d3748'; ctx.fillText(fmt(v, 3), x - 6, y + 4);
     }
     ctx.save(); ctx.translate(14, (top + bottom) / 2); ctx.rotate(-Math.PI / 2); ctx.textAlign = 'center';
@@ -571,8 +638,8 @@
     let hi = figure.tolerance || 0;
     for (let f = 0; f < frames; ++f) hi = Math.max(hi, figure.worst[f]);
     hi = hi > 0 ? hi * 1.08 : 1;
+    valueAxis(ctx, x0, x1, top, bottom, 0, hi, 'error (' + unit + ')');
     ctx.save(); ctx.beginPath(); ctx.rect(x0, top - 2, x1 - x0, bottom - top + 4); ctx.clip();
-    valueAxis(ctx, x0, top, bottom, 0, hi, 'error (' + unit + ')');
     const X = (f) => x0 + f / Math.max(1, frames - 1) * (x1 - x0), Y = (e) => bottom - e / hi * (bottom - top);
     const line = (values, stride, offset, colour, lineWidth) => {
       ctx.strokeStyle = colour; ctx.lineWidth = lineWidth; ctx.beginPath();
@@ -605,8 +672,8 @@
     for (const [colour, text] of legend.reverse()) {
       const w = ctx.measureText(text).width;
       lx -= w + 26;
-      ctx.fillStyle = colour; ctx.fillRect(lx, top + 8, 16, 3);
-      ctx.fillStyle = '#1a202c'; ctx.fillText(text, lx + 20, top + 13);
+      ctx.fillStyle = colour; ctx.fillRect(lx, top - 14, 16, 3);
+      ctx.fillStyle = '#1a202c'; ctx.fillText(text, lx + 20, top - 9);
     }
   }
   errorCanvas.addEventListener('click', (event) => {
@@ -655,8 +722,8 @@
     const u = s.rotation ? 'deg' : s.unit;
 
     // Upper pane: data, curve, keys.
+    valueAxis(ctx, x0, x1, top1, bottom1, lo, hi, 'value (' + u + ')');
     ctx.save(); ctx.beginPath(); ctx.rect(x0, top1, x1 - x0, bottom1 - top1); ctx.clip();
-    valueAxis(ctx, x0, top1, bottom1, lo, hi, 'value (' + u + ')');
     const dot = Math.max(1.2, Math.min(3, 0.5 * (x1 - x0) / (last - first + 1)));
     ctx.fillStyle = '#4a90d9';
     for (let f = first; f <= last; ++f) {
@@ -697,9 +764,9 @@
     ctx.fillText(s.label, x0 + 8, top1 + 17);
 
     // Lower pane: the residual and the tolerance band.
-    ctx.save(); ctx.beginPath(); ctx.rect(x0, top2, x1 - x0, bottom2 - top2); ctx.clip();
     if (band > 0) { ctx.fillStyle = 'rgba(72, 187, 120, 0.18)'; ctx.fillRect(x0, R(band), x1 - x0, R(-band) - R(band)); }
-    valueAxis(ctx, x0, top2, bottom2, -rhi, rhi, 'residual (' + u + ')');
+    valueAxis(ctx, x0, x1, top2, bottom2, -rhi, rhi, 'residual (' + u + ')');
+    ctx.save(); ctx.beginPath(); ctx.rect(x0, top2, x1 - x0, bottom2 - top2); ctx.clip();
     if (band > 0) {
       ctx.strokeStyle = '#2f855a'; ctx.setLineDash([5, 4]);
       for (const b of [band, -band]) { ctx.beginPath(); ctx.moveTo(x0, R(b)); ctx.lineTo(x1, R(b)); ctx.stroke(); }
@@ -845,6 +912,9 @@
     channelValue: (c, frame) => evaluateCurve(float64s(data.channels[c].key_data), frame),
     markerValue: (m, axis, frame) => evaluateMarker(data.markers[m].spansDecoded, axis, frame),
     worstSeries: () => series.slice(0, 5).map((s) => s.label),
+    // World positions as the page computes them: x y z of every joint at `frame`.
+    positions: (which, frame) => Array.from((which === 'fitted' ? figure.fitted : figure.data)
+      .subarray(3 * frame * figure.count, 3 * (frame + 1) * figure.count)),
     ready: true,
   };
 })();
