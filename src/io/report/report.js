@@ -275,8 +275,13 @@
       }
     });
     // Worst first: the largest error as a share of the tolerance (of the jitter without one).
-    for (const s of series) s.score = s.max / (s.tolerance > 0 ? s.tolerance : (s.jitter > 0 ? s.jitter : 1));
-    const ranked = series.slice().sort((a, b) => b.score - a.score);
+    // Ties (a tolerance fit takes many channels to 100%) go by the RMS error's share.
+    for (const s of series) {
+      const scale = s.tolerance > 0 ? s.tolerance : (s.jitter > 0 ? s.jitter : 1);
+      s.score = Math.round(200 * s.max / scale) / 200;
+      s.rmsScore = s.rms / scale;
+    }
+    const ranked = series.slice().sort((a, b) => b.score - a.score || b.rmsScore - a.rmsScore);
     ranked.channelData = series.channelData;
     ranked.channelCurve = series.channelCurve;
     return ranked;
@@ -340,6 +345,11 @@
       run.push(['Before fitting', filters.length ? filters.join('; ')
         : 'nothing: the data as read' + (data.channels.length ? ', rotations unwrapped' : '')]);
     }
+    if (s.method === 'paper') {
+      const m = s.method_figures;
+      run.push(['Initial keys', String(m.initial_keys)]);
+      run.push(['Iterations', fmt(m.iterations_mean, 3) + ' per channel on average, ' + m.iterations_max + ' at most']);
+    }
     run.push(['Fitting time', fmt(s.seconds) + ' s']);
     for (const output of s.outputs || []) run.push(['Output', output.file + ' (' + output.format + ', ' + output.keys + ')']);
 
@@ -376,10 +386,10 @@
       table(['', 'channels', 'samples (keys before)', 'keys after', 'share', 'RMS error', 'max error'], rows,
         [false, true, true, true, true, true, true]),
     ]));
-    document.getElementById('data-note').textContent =
-      'Errors are against the data as fitted (rotations unwrapped' +
-      (st.lowpass_hz || st.despike ? ', filtered as listed below' : '') + '), at every frame; rotations in degrees, lengths in ' +
-      unit + '.';
+    const filtered = st.lowpass_hz || st.despike ? ', filtered as listed below' : '';
+    document.getElementById('data-note').textContent = data.channels.length
+      ? 'Errors are against the data as fitted (rotations unwrapped' + filtered + '), at every frame; rotations in degrees, lengths in ' + unit + '.'
+      : 'Errors are 3D distances against the markers as seen' + (filtered ? ' (' + filtered.slice(2) + ')' : '') + ', at every frame a marker was seen; lengths in ' + unit + '.';
   }
 
   // ---- the player -----------------------------------------------------------------------
@@ -794,7 +804,8 @@
       item('background:#dd6b20', 'key'),
       item('background:#fff;border-color:#b7791f;border-radius:7px', 'tangent handle'),
       item('background:#c53030;border-radius:7px', 'residual'),
-      item('background:rgba(72,187,120,0.35)', 'tolerance band'),
+      item('background:rgba(72,187,120,0.35)', series.some((s) => s.tolerance > 0) ? 'tolerance band'
+        : 'tolerance band (none: the paper\'s method has no tolerance)'),
       item('background:#1a202c;width:2px', 'player frame'));
   }
   function renderChannelFigures() {
