@@ -520,7 +520,7 @@ Command add_reduce_command(CLI::App& app) {
             if (extension == ".html") return {};
             return "expected a file name ending in .html, got " + text;
           },
-          "FILE.html"));
+          ""));
   command->add_flag("-q,--quiet", options->quiet,
                     "Print the summary without the channel (or marker) table");
   for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);
