@@ -228,6 +228,15 @@ TEST(ReportHtml, NamesCannotEndTheDataElement) {
   EXPECT_EQ(data.at("input"), "</SCRIPT>walk.bvh");
 }
 
+// A name that is not UTF-8 (a Latin-1 file) is shown with U+FFFD instead of failing the run.
+TEST(ReportHtml, NamesThatAreNotUtf8AreReplaced) {
+  Reduction reduction = reduced_walk(0.5);
+  reduction.target.skeleton.joints[1].name = "H\xe9ps";
+  const nlohmann::json data = embedded_data(page_of(reduction));
+  EXPECT_EQ(data.at("joints")[1].at("name"), "H\xef\xbf\xbdps");
+  EXPECT_EQ(data.at("summary").at("joints")[1].at("joint"), "H\xef\xbf\xbdps");
+}
+
 TEST(ReportHtml, NeedsTheEulerKeys) {
   SampleOptions options;
   options.duration_seconds = 0.5;

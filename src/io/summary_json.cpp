@@ -198,7 +198,8 @@ std::string format(const Reduction& reduction, std::string_view input,
   if (reduction.quaternion)
     document["quaternion"] = quaternion_json(skeleton, *reduction.quaternion);
   if (!reduction.markers.empty()) document["markers"] = markers_json(reduction);
-  return document.dump(1) + "\n";
+  // A name that is not UTF-8 (a Latin-1 file) gets U+FFFD rather than failing the run.
+  return document.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace keyfit::summary_json
