@@ -849,6 +849,7 @@
   }
   function startChannels() {
     const filter = document.getElementById('joint-filter');
+    document.getElementById('owner-label').textContent = figure.skeleton ? 'Joint' : 'Marker';
     filter.append(element('option', { value: '-1' }, ['every ' + (figure.skeleton ? 'joint' : 'marker')]));
     const owners = new Set(series.map((s) => s.owner));
     figure.names.forEach((name, i) => {
