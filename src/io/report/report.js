@@ -770,7 +770,10 @@
     ctx.fillStyle = '#1a202c'; ctx.fillRect(X(state.frame), top1, 1.5, bottom1 - top1);
     ctx.restore();
     ctx.strokeStyle = '#a0aec0'; ctx.lineWidth = 1; ctx.strokeRect(x0, top1, x1 - x0, bottom1 - top1);
-    ctx.font = 'bold 13px system-ui, sans-serif'; ctx.fillStyle = '#1a202c';
+    ctx.font = 'bold 13px system-ui, sans-serif';
+    ctx.fillStyle = 'rgba(255, 255, 255, 0.85)';
+    ctx.fillRect(x0 + 2, top1 + 2, ctx.measureText(s.label).width + 12, 21);
+    ctx.fillStyle = '#1a202c';
     ctx.fillText(s.label, x0 + 8, top1 + 17);
 
     // Lower pane: the residual and the tolerance band.
