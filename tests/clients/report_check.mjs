@@ -3,7 +3,8 @@
 // shared captures are there, a C3D of markers:
 //  - the page loads with no console error, no page error and no request but its own file;
 //  - the player, the error plot and the channel plot are drawn (many non-background pixels);
-//  - the scrubber moves the figure (the player's pixels change) and the wheel zooms the plot;
+//  - the scrubber moves the figure (the player's pixels change), Play moves and Pause stops it,
+//    and the wheel zooms the plot;
 //  - the page's curve evaluation (window.keyfitReport) equals keyfit's own at every frame, as
 //    the CSV of the same run holds it;
 //  - a full-page screenshot is saved into ARTIFACTS (report.png, report-markers.png).
@@ -152,6 +153,16 @@ async function checkReport(browser, report, csvFile, name, screenshot) {
   check(await page.evaluate(() => window.keyfitReport.frame()) === to, `${name}: the scrubber did not set frame ${to}`);
   const moved = changedPixels(before, after);
   check(moved > 500, `${name}: the player barely changed when scrubbed from frame ${from} to ${to} (${moved} pixels)`);
+
+  // Play advances the frame, Pause stops it.
+  await page.selectOption('#speed', '0.5');
+  await page.click('#play');
+  await page.waitForTimeout(400);
+  await page.click('#play');
+  const played = await page.evaluate(() => window.keyfitReport.frame());
+  await page.waitForTimeout(200);
+  check(played !== to, `${name}: Play did not move the frame from ${to}`);
+  check(await page.evaluate(() => window.keyfitReport.frame()) === played, `${name}: Pause did not stop the player`);
 
   // The wheel zooms the channel plot in time.
   const plotBefore = await pixelsOf(page, 'channel-plot');
