@@ -12,7 +12,8 @@ echo "== keyfit sample: a generated 10 s walk at 120 fps with capture-like jitte
 ./build/keyfit sample "$out/walk.bvh"
 echo
 echo "== keyfit info (first lines)"
-./build/keyfit info "$out/walk.bvh" | head -n 9
+# sed, not head, reads to the end: head could stop keyfit with SIGPIPE under pipefail.
+./build/keyfit info "$out/walk.bvh" | sed -n 1,9p
 echo
 echo "== keyfit reduce, default method: an automatic tolerance from each channel's jitter"
 echo "   (one run, each output the keys it needs: Euler keys for .json and .anim, quaternions for .glb)"
@@ -30,6 +31,9 @@ echo
 echo "== keyfit reduce --method paper (Önder et al. 2006)"
 ./build/keyfit reduce "$out/walk.bvh" --method paper -o "$out/walk.paper.keys.json" \
   -o "$out/walk.paper.bvh" --quiet
+echo
+echo "== keyfit compare: the sample against its keys, frame by frame (the worst 3 channels)"
+./build/keyfit compare "$out/walk.bvh" "$out/walk.keys.json" --top 3
 echo
 echo "Results are in $(pwd)/$out/:"
 echo "  walk.bvh                 the generated sample (input)"
