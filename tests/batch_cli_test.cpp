@@ -352,6 +352,8 @@ TEST(BatchCli, UsageErrorsBeforeAnythingRuns) {
   expect_usage_error(
       {"reduce", x, (dir / "z.bvh").string(), "-o", outdir, "-o", (dir / "k.json").string()},
       "a batch (several inputs, or a folder) writes into one folder", out);
+  expect_usage_error({"reduce", x, "-o", outdir, "--report", (dir / "r.html").string()},
+                     "--report applies to a single run", out);
   // Batch options in a single run.
   for (const std::vector<std::string>& option : {std::vector<std::string>{"--format", "json"},
                                                  {"--jobs", "2"},

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -11,6 +12,7 @@
 #include "cli.h"
 #include "keyfit/io/file.h"
 #include "keyfit/io/formats.h"
+#include "keyfit/io/report_html.h"
 #include "keyfit/io/summary_json.h"
 #include "keyfit/reduce.h"
 #include "progress.h"
@@ -23,6 +25,7 @@ struct ReduceOptions {
   std::string input;                // the single input of a run that is not a batch
   std::vector<std::string> outputs;
   std::string summary;  // --summary FILE.json; empty when not asked
+  std::string report;   // --report FILE.html; empty when not asked
   std::string method = "default";
   ReduceSettings settings;
   std::string keys = "channel";
@@ -239,6 +242,13 @@ Status can_create(const std::string& output) {
   return {};
 }
 
+Status write_report(const Reduction& reduction, const report_html::ReportInput& input,
+                    const std::string& output) {
+  Result<std::string> page = report_html::format(reduction, input);
+  if (!page) return page.error();
+  return write_file_atomically(output, *page);
+}
+
 // The usage error of an option the chosen method does not read, empty if none: a mistake to
 // report, not to ignore.
 std::string refuse_method_options(const ReduceOptions& options) {
@@ -262,7 +272,9 @@ int run_reduce(ReduceOptions options) {
     if (!format) return report_usage_error(format.error().message, "reduce");
     formats.push_back(*format);
   }
-  const KeyForms forms = forms_for(formats);
+  KeyForms forms = forms_for(formats);
+  // The report shows the Euler keys' curves, so it needs them even when only glTF is written.
+  if (!options.report.empty()) forms.euler = true;
   if (paper_method && forms.quaternion) {
     for (std::size_t i = 0; i < formats.size(); ++i) {
       if (reduction_keys(*formats[i]) != ReductionKeys::quaternion) continue;
@@ -275,6 +287,7 @@ int run_reduce(ReduceOptions options) {
   }
   std::vector<std::string> written_files = options.outputs;
   if (!options.summary.empty()) written_files.push_back(options.summary);
+  if (!options.report.empty()) written_files.push_back(options.report);
   if (std::string refusal = refuse_outputs(options.input, written_files); !refusal.empty()) {
     return report_usage_error(refusal, "reduce");
   }
@@ -328,7 +341,9 @@ int run_reduce(ReduceOptions options) {
   for (std::size_t i = 0; i < written_files.size(); ++i) {
     const std::string& output = written_files[i];
     Status written;
-    if (i == options.outputs.size()) {
+    if (i >= options.outputs.size() && output == options.report) {
+      written = write_report(reduction, {options.input, outputs}, output);
+    } else if (i >= options.outputs.size()) {
       written =
           write_file_atomically(output, summary_json::format(reduction, options.input, outputs));
     } else {
@@ -384,6 +399,9 @@ int run_command(ReduceOptions options) {
     return report_usage_error(refusal, "reduce");
   }
   if (is_batch(options.inputs, options.outputs)) {
+    if (!options.report.empty()) {
+      return report_usage_error("--report applies to a single run (one input, -o FILE)", "reduce");
+    }
     if (options.outputs.size() != 1) {
       return report_usage_error(
           "a batch (several inputs, or a folder) writes into one folder: give -o OUTDIR/ once, "
@@ -577,6 +595,23 @@ Command add_reduce_command(CLI::App& app) {
                    "summary (docs/summary-format.md); in a batch, the batch summary of every "
                    "file (docs/batch.md)")
       ->type_name("FILE.json");
+  CLI::Option* report =
+      command
+          ->add_option(
+              "--report", options->report,
+              "Also write an HTML report: the summary, a stick-figure player of the data and "
+              "the fitted motion with each joint's error, and every channel's data, curve, "
+              "keys and residual, worst first; one self-contained file")
+          ->type_name("FILE.html")
+          ->check(CLI::Validator(
+              [](std::string& text) -> std::string {
+                std::string extension = std::filesystem::path(text).extension().string();
+                std::transform(extension.begin(), extension.end(), extension.begin(),
+                               [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+                if (extension == ".html") return {};
+                return "expected a file name ending in .html, got " + text;
+              },
+              ""));
   CLI::Option* quiet =
       command->add_flag("-q,--quiet", options->quiet,
                         "Print the summary without the channel (or marker) table, and no progress");
@@ -605,7 +640,7 @@ Command add_reduce_command(CLI::App& app) {
                        "(docs/batch.md)")
           ->type_name("FILE.json"),
   };
-  options->not_forwarded = {inputs, outputs, summary, quiet, command->get_help_ptr()};
+  options->not_forwarded = {inputs, outputs, summary, report, quiet, command->get_help_ptr()};
   options->command = command;
   for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);
   for (const CLI::Option* option : group->get_options()) options->paper_only.push_back(option);
