@@ -110,6 +110,23 @@ TEST(BatchCli, FolderMirroredUnderOutdirInEveryFormat) {
   EXPECT_EQ(read_file(single), read_file(out / "sub" / "c.json"));
 }
 
+// OUTDIR inside the input folder: a second run does not take the first one's BVH outputs for
+// inputs (nor write OUTDIR/out/...), and writes the same files.
+TEST(BatchCli, OutdirInsideAnInputFolderIsNotSearched) {
+  const fs::path dir = scratch_dir();
+  const fs::path lib = dir / "lib";
+  sample(lib / "a.bvh", 1);
+  sample(lib / "sub" / "b.bvh", 2);
+  const std::vector<std::string> arguments = {
+      "reduce", lib.string(), "-o", (lib / "out").string() + "/", "--format", "bvh", "-q"};
+  for (int run_index = 0; run_index < 2; ++run_index) {
+    const RunResult run = run_keyfit(arguments);
+    ASSERT_EQ(run.exit_code, 0) << describe(run);
+    EXPECT_NE(run.out.find("files: 2 (2 ok"), std::string::npos) << run.out;
+  }
+  EXPECT_EQ(names(tree(lib / "out")), (std::vector<std::string>{"a.bvh", "sub/b.bvh"}));
+}
+
 TEST(BatchCli, BadFileFailsAloneAndTheBatchExitsWithOne) {
   const fs::path dir = scratch_dir();
   const fs::path lib = dir / "lib";

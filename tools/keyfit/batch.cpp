@@ -368,7 +368,7 @@ int run_batch(const BatchRequest& request) {
     if (!parsed) return report_usage_error(parsed.error().message, "reduce");
     shard = *parsed;
   }
-  Result<std::vector<BatchInput>> inputs = discover_inputs(request.inputs);
+  Result<std::vector<BatchInput>> inputs = discover_inputs(request.inputs, request.outdir);
   if (!inputs) return report_failure(inputs.error());
   Result<std::vector<PlannedFile>> planned = plan_files(request, *inputs, *formats);
   if (!planned) return report_usage_error(planned.error().message, "reduce");

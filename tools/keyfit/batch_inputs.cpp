@@ -23,14 +23,19 @@ bool capture_file(const fs::path& path) {
   return format != nullptr && !format->reads.keys;
 }
 
-Status add_folder(const fs::path& folder, std::vector<BatchInput>& inputs) {
+bool same_folder(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return fs::equivalent(a, b, ec) && !ec;
+}
+
+Status add_folder(const fs::path& folder, const fs::path& outdir, std::vector<BatchInput>& inputs) {
   std::vector<BatchInput> found;
   std::error_code ec;
   fs::recursive_directory_iterator it(folder, ec);
   if (ec) return Error{fmt::format("{}: cannot read folder: {}", folder.string(), ec.message())};
   for (; it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) return Error{fmt::format("{}: cannot read folder: {}", folder.string(), ec.message())};
-    if (hidden(it->path())) {
+    if (hidden(it->path()) || (it->is_directory(ec) && same_folder(it->path(), outdir))) {
       if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;
     }
@@ -51,13 +56,14 @@ Status add_folder(const fs::path& folder, std::vector<BatchInput>& inputs) {
 
 }  // namespace
 
-Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::string>& given) {
+Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::string>& given,
+                                                const fs::path& outdir) {
   std::vector<BatchInput> inputs;
   for (const std::string& name : given) {
     const fs::path path(name);
     std::error_code ec;
     if (fs::is_directory(path, ec)) {
-      if (Status added = add_folder(path, inputs); !added) return added.error();
+      if (Status added = add_folder(path, outdir, inputs); !added) return added.error();
     } else if (fs::exists(path, ec)) {
       inputs.push_back({path, path.filename()});
     } else {

@@ -20,8 +20,10 @@ struct BatchInput {
 // clip reader takes except .json (a folder of results holds key files and summaries). Hidden
 // files and folders (a name starting with '.') are left out. The order is the order given,
 // each folder's files sorted by path. A path that does not exist, or a folder with no capture
-// file, is an error naming it.
-Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::string>& given);
+// file, is an error naming it. The folder `outdir` is not searched: a batch run again with its
+// OUTDIR inside an input folder does not take its own outputs (.bvh, .c3d) for inputs.
+Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::string>& given,
+                                                const std::filesystem::path& outdir);
 
 // The output of `input` in the format of `extension` (".json"): OUTDIR/relative with its
 // extension replaced.
