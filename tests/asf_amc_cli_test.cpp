@@ -14,6 +14,7 @@ namespace keyfit {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::describe;
 using testing::run_keyfit;
 using testing::RunResult;
 using testing::scratch_dir;
@@ -35,11 +36,6 @@ std::string amc_text() {
            std::to_string(2 * f) + "\n";
   }
   return out;
-}
-
-std::string describe(const RunResult& run) {
-  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
-         run.err;
 }
 
 void expect_usage_error(const std::vector<std::string>& arguments, const std::string& message) {

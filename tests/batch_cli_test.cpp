@@ -17,16 +17,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::describe;
 using testing::read_file;
 using testing::run_keyfit;
 using testing::RunResult;
 using testing::scratch_dir;
 using testing::write_file;
-
-std::string describe(const RunResult& run) {
-  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
-         run.err;
-}
 
 // A generated walk of `seconds` at 30 fps, different for every seed.
 void sample(const fs::path& path, int seed, int seconds = 1) {

@@ -27,6 +27,7 @@ namespace keyfit {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::describe;
 using testing::read_file;
 using testing::run_keyfit;
 using testing::RunResult;
@@ -97,11 +98,6 @@ class ScopedWorkingFolder {
  private:
   fs::path previous_;
 };
-
-std::string describe(const RunResult& run) {
-  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
-         run.err;
-}
 
 // A usage error: status 2, the error on standard error, nothing on standard output.
 void expect_usage_error(const std::vector<std::string>& arguments) {
@@ -418,7 +414,8 @@ TEST(Cli, UnknownExtensionMessagesNameTheKnownFormats) {
     std::vector<std::string> arguments;
     std::string message;
   } cases[] = {
-      {{"info", (dir / "in.txt").string()}, "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc"},
+      {{"info", (dir / "in.txt").string()},
+       "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc"},
       {{"convert", (dir / "in.txt").string(), (dir / "o.bvh").string()},
        "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc"},
       {{"convert", input.string(), text},

@@ -13,6 +13,7 @@ namespace keyfit {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::describe;
 using testing::read_file;
 using testing::run_keyfit;
 using testing::RunResult;
@@ -61,11 +62,6 @@ fs::path write_bvh(const fs::path& dir, const std::string& name, std::string_vie
   const fs::path path = dir / name;
   write_file(path, std::string(hierarchy) + std::string(frames));
   return path;
-}
-
-std::string describe(const RunResult& run) {
-  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
-         run.err;
 }
 
 // A failed comparison: status 1, exactly `message` as the error, nothing on standard output.

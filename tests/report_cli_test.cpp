@@ -14,15 +14,11 @@ namespace keyfit {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::describe;
 using testing::read_file;
 using testing::run_keyfit;
 using testing::RunResult;
 using testing::scratch_dir;
-
-std::string describe(const RunResult& run) {
-  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
-         run.err;
-}
 
 fs::path sample(const fs::path& dir) {
   const fs::path path = dir / "walk.bvh";

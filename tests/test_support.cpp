@@ -70,6 +70,11 @@ void write_file(const std::filesystem::path& path, std::string_view contents) {
   out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
 }
 
+std::string describe(const RunResult& run) {
+  return "exit " + std::to_string(run.exit_code) + "\n--- stdout:\n" + run.out + "--- stderr:\n" +
+         run.err;
+}
+
 RunResult run_keyfit(const std::vector<std::string>& arguments) {
   const std::filesystem::path dir = process_scratch_root() / "run-output";
   std::filesystem::create_directories(dir);

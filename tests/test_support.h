@@ -31,6 +31,8 @@ struct RunResult {
 };
 // Runs build/keyfit with the arguments (each passed as one word, no shell expansion).
 RunResult run_keyfit(const std::vector<std::string>& arguments);
+// "exit 1", then its standard output and error, for a failed assertion's message.
+std::string describe(const RunResult& run);
 
 // A clip of a single root joint "Root" at the origin, without end site, whose channels are
 // `channels` in file order (3 or 6 of them, see clip.h), channel c holding the samples
