@@ -63,6 +63,41 @@ std::array<double, 3> matrix_to_euler(const RotationOrder& order, const Eigen::M
   return degrees;
 }
 
+std::array<double, 3> nearest_euler(const RotationOrder& order, const Eigen::Matrix3d& rotation,
+                                    const std::array<double, 3>* previous) {
+  std::array<double, 3> a = matrix_to_euler(order, rotation);
+  if (!previous) return a;
+  const int first = order[0];
+  const int middle = order[1];
+  const int last = order[2];
+  if (std::abs(std::cos(a[middle] * kRadiansPerDegree)) < 1e-9) {
+    // Gimbal lock: the last angle keeps its previous value, the first takes the rest.
+    const double kept = (*previous)[last];
+    a = matrix_to_euler(order, rotation * axis_rotation(last, -kept));
+    a[last] += kept;
+  }
+  std::array<double, 3> b = a;
+  b[first] += 180.0;
+  b[middle] = 180.0 - b[middle];
+  b[last] += 180.0;
+  double best_distance = 0.0;
+  std::array<double, 3> best{};
+  for (int candidate = 0; candidate < 2; ++candidate) {
+    std::array<double, 3> angles = candidate == 0 ? a : b;
+    double distance = 0.0;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double turns = std::round(((*previous)[axis] - angles[axis]) / 360.0);
+      angles[axis] += 360.0 * turns;
+      distance += std::abs(angles[axis] - (*previous)[axis]);
+    }
+    if (candidate == 0 || distance < best_distance) {
+      best = angles;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
 void joint_transforms(const Skeleton& skeleton, std::span<const double> frame_values,
                       std::vector<JointTransform>& world) {
   assert(frame_values.size() >= static_cast<std::size_t>(skeleton.channel_count()));

@@ -26,6 +26,13 @@ Eigen::Matrix3d euler_to_matrix(const RotationOrder& order,
 // angle +-90) the last axis of `order` gets 0.
 std::array<double, 3> matrix_to_euler(const RotationOrder& order, const Eigen::Matrix3d& rotation);
 
+// The angles of `rotation` (as matrix_to_euler) nearest `previous`, for curves that stay
+// continuous from frame to frame: of the two equivalent solutions (a, b, c) and
+// (a + 180, 180 - b, c + 180), the one nearest once whole turns are taken off; at gimbal lock
+// the last angle keeps its previous value. Null `previous`: matrix_to_euler's.
+std::array<double, 3> nearest_euler(const RotationOrder& order, const Eigen::Matrix3d& rotation,
+                                    const std::array<double, 3>* previous);
+
 struct JointTransform {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // joint frame to world
   Eigen::Vector3d position = Eigen::Vector3d::Zero();      // world position, length units

@@ -140,43 +140,6 @@ Layout layout(const AsfSkeleton& asf) {
   return out;
 }
 
-// The angles (by axis, degrees) of `rotation` in `order`, of the two equivalent solutions
-// (a, b, c) and (a + 180, 180 - b, c + 180) the one nearest `previous` once whole turns are
-// taken off; at gimbal lock the last angle keeps its previous value.
-std::array<double, 3> nearest_euler(const RotationOrder& order, const Eigen::Matrix3d& rotation,
-                                    const std::array<double, 3>* previous) {
-  std::array<double, 3> a = matrix_to_euler(order, rotation);
-  if (!previous) return a;
-  const int first = order[0];
-  const int middle = order[1];
-  const int last = order[2];
-  if (std::abs(std::cos(a[middle] / kDegreesPerRadian)) < 1e-9) {
-    const double kept = (*previous)[last];
-    a = matrix_to_euler(order, rotation * about(last, -kept / kDegreesPerRadian));
-    a[last] += kept;
-  }
-  std::array<double, 3> b = a;
-  b[first] += 180.0;
-  b[middle] = 180.0 - b[middle];
-  b[last] += 180.0;
-  double best_distance = 0.0;
-  std::array<double, 3> best{};
-  for (int candidate = 0; candidate < 2; ++candidate) {
-    std::array<double, 3> angles = candidate == 0 ? a : b;
-    double distance = 0.0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double turns = std::round(((*previous)[axis] - angles[axis]) / 360.0);
-      angles[axis] += 360.0 * turns;
-      distance += std::abs(angles[axis] - (*previous)[axis]);
-    }
-    if (candidate == 0 || distance < best_distance) {
-      best = angles;
-      best_distance = distance;
-    }
-  }
-  return best;
-}
-
 // Writes one joint's rotation channels of every frame; `rotation(f)` is its matrix on frame f.
 template <class RotationOf>
 void write_rotations(const Joint& joint, int frames, std::vector<double>& samples,

@@ -13,6 +13,7 @@
 
 #include "builtin_formats.h"
 #include "gltf_document.h"
+#include "gltf_source.h"
 #include "keyfit/units.h"
 
 namespace keyfit::gltf {
@@ -113,9 +114,13 @@ FormatDescriptor descriptor() {
   FormatDescriptor gltf;
   gltf.name = "glTF";
   gltf.extensions = {".gltf", ".glb"};
+  gltf.reads.clip = true;
   gltf.writes.dense = true;
   gltf.writes.quaternion_keys = true;
   gltf.rotation_forms = {RotationForm::quaternion};
+  gltf.read_clip = [](const std::filesystem::path& path, const ReadOptions&) {
+    return read(path, ReadLimits{});
+  };
   // A clip: a key at every frame, LINEAR.
   gltf.write_clip = [](const Clip& clip, const std::filesystem::path& output) {
     QuaternionKeys keys = dense_quaternion_keys(clip);
