@@ -292,8 +292,9 @@ bool on_grid(const std::vector<double>& times, double start, double& step) {
 }
 
 // The frame time: the largest step of which every key time is a whole multiple, tried as the
-// smallest key interval divided by 1 to 16; snapped to a whole number of frames a second when
-// within 1e-5 of one.
+// smallest key interval divided by 1 to 16. Not rounded to a whole number of frames a second:
+// keyfit's keys are at the source's frame times (a BVH's 0.0083333 s), and sampling at 1/120 s
+// would drift off them.
 double frame_time_of(const std::vector<Track>& tracks, double start,
                      std::vector<std::string>& warnings) {
   std::vector<double> times;
@@ -319,13 +320,19 @@ double frame_time_of(const std::vector<Track>& tracks, double start,
       break;
     }
   }
-  const double fps = 1.0 / step;
-  if (std::abs(fps - std::round(fps)) < 1e-5 * fps) return 1.0 / std::round(fps);
   return step;
 }
 
-// A track's value at time t (3 or 4 components); quaternions normalised.
-std::array<double, 4> evaluate(const Track& track, double t) {
+std::array<double, 4> normalised(std::array<double, 4> q) {
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (norm == 0) return {0, 0, 0, 1};
+  for (double& x : q) x /= norm;
+  return q;
+}
+
+// A track's value at time t (3 or 4 components); quaternions normalised. A time within `snap`
+// of a key is the key's: float key times are off the frame grid by their rounding.
+std::array<double, 4> evaluate(const Track& track, double t, double snap) {
   const int n = track.path == Path::rotation ? 4 : 3;
   const std::size_t stride = track.interpolation == Interpolation::cubic ? 3 : 1;
   const std::size_t keys = track.times.size();
@@ -338,6 +345,12 @@ std::array<double, 4> evaluate(const Track& track, double t) {
   const auto after = std::upper_bound(track.times.begin(), track.times.end(), t,
                                       [](double x, float key) { return x < double(key); });
   std::size_t k = static_cast<std::size_t>(after - track.times.begin());
+  if (k < keys && double(track.times[k]) - t < snap) ++k;
+  if (k > 0 && t - double(track.times[k - 1]) < snap) {
+    for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = value(k - 1, mid, i);
+    if (n == 4) return normalised(out);
+    return out;
+  }
   if (k == 0 || k == keys || track.interpolation == Interpolation::step) {
     const std::size_t at = k == 0 ? 0 : k - 1;  // before the first key, its value
     for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = value(at, mid, i);
@@ -366,13 +379,7 @@ std::array<double, 4> evaluate(const Track& track, double t) {
       out[static_cast<std::size_t>(i)] = (1 - u) * value(k, 0, i) + u * value(k + 1, 0, i);
     }
   }
-  if (n == 4) {
-    const double norm =
-        std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
-    for (double& x : out) x = norm > 0 ? x / norm : 0;
-    if (norm == 0) out[3] = 1;
-  }
-  return out;
+  return n == 4 ? normalised(out) : out;
 }
 
 // Node names made unique: unnamed nodes are node<i>, a repeat gets _2, _3, ...
@@ -457,15 +464,16 @@ void sample(const Layout& layout, const Scene& scene, double start, Clip& clip) 
     };
     const std::size_t first_rotation = layout.translation[j] ? 3 : 0;
     std::array<double, 3> previous{};
+    const double snap = 1e-3 * clip.frame_time;
     for (std::size_t f = 0; f < frames; ++f) {
       const double t = start + static_cast<double>(f) * clip.frame_time;
       if (layout.translation[j]) {
-        const std::array<double, 4> v = evaluate(*layout.translation[j], t);
+        const std::array<double, 4> v = evaluate(*layout.translation[j], t, snap);
         for (std::size_t i = 0; i < 3; ++i) channel(i)[static_cast<std::ptrdiff_t>(f)] = v[i];
       }
       Eigen::Quaterniond q = rest.rotation;
       if (layout.rotation[j]) {
-        const std::array<double, 4> v = evaluate(*layout.rotation[j], t);
+        const std::array<double, 4> v = evaluate(*layout.rotation[j], t, snap);
         q = Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
       }
       const std::array<double, 3> angles =

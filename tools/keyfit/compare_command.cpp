@@ -8,7 +8,9 @@
 
 #include "cli.h"
 #include "keyfit/compare.h"
+#include "keyfit/conform.h"
 #include "keyfit/io/formats.h"
+#include "keyfit/units.h"
 
 namespace keyfit::cli {
 namespace {
@@ -18,6 +20,7 @@ struct CompareOptions {
   std::string b;
   bool json = false;
   int top = 20;
+  std::string length_unit = "auto";
   InputOptions input_options;
 };
 
@@ -74,7 +77,44 @@ struct Inputs {
   const CompareOptions& options;
   const Clip& a;
   const Clip& b;
+  const std::vector<std::string>& adjustments;
 };
+
+// The units of inputs that declare none: --length-unit when given, else, when the other input
+// declares one, the guess from the figure's height. Unset when neither says.
+void settle_units(Clip& a, Clip& b, const std::string& option,
+                  std::vector<std::string>& adjustments) {
+  const bool declared[2] = {a.length_unit.has_value(), b.length_unit.has_value()};
+  Clip* clips[2] = {&a, &b};
+  for (int i = 0; i < 2; ++i) {
+    if (declared[i] || (option == "auto" && !declared[1 - i])) continue;
+    const ResolvedUnit resolved = apply_length_unit(*clips[i], option);
+    adjustments.push_back(
+        fmt::format("length unit of {}: {}", i == 0 ? "A" : "B", describe(resolved)));
+  }
+}
+
+// B in A's length unit and, when the joints agree but channels differ, in A's channels.
+Status adjust_b(const Clip& a, Clip& b, std::vector<std::string>& adjustments) {
+  if (a.length_unit && b.length_unit && *a.length_unit != *b.length_unit) {
+    const double factor = metres_per(*b.length_unit) / metres_per(*a.length_unit);
+    adjustments.push_back(fmt::format("B rescaled from {} to A's {} (lengths x {:.6g})",
+                                      unit_name(*b.length_unit), unit_name(*a.length_unit),
+                                      factor));
+    b = scaled_lengths(std::move(b), factor);
+    b.length_unit = a.length_unit;
+  }
+  if (!same_joints_other_channels(a.skeleton, b.skeleton)) return {};
+  std::vector<std::string> dropped;
+  Result<Clip> conformed = conform_to(b, a, &dropped);
+  if (!conformed) return conformed.error();
+  adjustments.push_back(
+      "B conformed to A's channels (each joint's local rotation as A's Euler angles, its "
+      "translation on A's position channels)");
+  for (const std::string& line : dropped) adjustments.push_back("B conformed: " + line);
+  b = std::move(*conformed);
+  return {};
+}
 
 std::string format_name(const std::string& path) {
   return builtin_formats().clip_reader(path)->name;
@@ -168,6 +208,7 @@ void print_json(const Inputs& in, const ClipComparison& c) {
   out["a"] = json_input(in.options.a, in.a);
   out["b"] = json_input(in.options.b, in.b);
   out["frames"] = c.frames;
+  out["adjustments"] = in.adjustments;
   out["warnings"] = c.warnings;
   out["totals"] = json_totals(in, c);
   auto& channels = out["channels"] = nlohmann::ordered_json::array();
@@ -244,6 +285,7 @@ void print_marker_table(const Inputs& in, const ClipComparison& c) {
 void print_summary(const Inputs& in, const ClipComparison& c) {
   fmt::print("A:           {} ({})\n", in.options.a, format_name(in.options.a));
   fmt::print("B:           {} ({})\n", in.options.b, format_name(in.options.b));
+  for (const std::string& line : in.adjustments) fmt::print("adjusted:    {}\n", line);
   fmt::print("frames:      {}\n", c.frames);
   if (!c.channels.empty()) {
     fmt::print("channels:    {} ({} rotation, {} translation)\n", c.channels.size(),
@@ -280,12 +322,18 @@ int run_compare(const CompareOptions& options) {
   if (!a) return report_failure(a.error());
   Result<Clip> b = read_input(options.b, options.input_options);
   if (!b) return report_failure(b.error());
+  std::vector<std::string> adjustments;
+  settle_units(*a, *b, options.length_unit, adjustments);
+  if (Status adjusted = adjust_b(*a, *b, adjustments); !adjusted) {
+    return report_failure(Error{fmt::format("cannot compare {} (A) with {} (B): {}", options.a,
+                                            options.b, adjusted.error().message)});
+  }
   Result<ClipComparison> comparison = compare_clips(*a, *b);
   if (!comparison) {
     return report_failure(Error{fmt::format("cannot compare {} (A) with {} (B): {}", options.a,
                                             options.b, comparison.error().message)});
   }
-  const Inputs in{options, *a, *b};
+  const Inputs in{options, *a, *b, adjustments};
   if (options.json) {
     print_json(in, *comparison);
     return kExitSuccess;
@@ -328,6 +376,11 @@ Command add_compare_command(CLI::App& app) {
           "N"))
       ->default_val(20);
   add_input_options(*command, options->input_options);
+  add_length_unit_option(*command, options->length_unit)
+      ->description(
+          "The length unit of an input that declares none (BVH): m, cm, mm, in or ft. auto (the "
+          "default): guessed from the figure's standing height when the other input declares a "
+          "unit (glTF: metres), else none. B is compared in A's unit");
   return {command, [options] { return run_compare(*options); }};
 }
 
