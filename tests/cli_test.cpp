@@ -418,9 +418,9 @@ TEST(Cli, UnknownExtensionMessagesNameTheKnownFormats) {
     std::vector<std::string> arguments;
     std::string message;
   } cases[] = {
-      {{"info", (dir / "in.txt").string()}, "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc"},
+      {{"info", (dir / "in.txt").string()}, "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
       {{"convert", (dir / "in.txt").string(), (dir / "o.bvh").string()},
-       "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc"},
+       "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
       {{"convert", input.string(), text},
        "unknown output format '.txt'; expected .bvh, .anim, .csv, .gltf, .glb or .c3d"},
       {{"sample", text},
@@ -429,7 +429,7 @@ TEST(Cli, UnknownExtensionMessagesNameTheKnownFormats) {
        "unknown output format '.txt' for " + text +
            "; expected .json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv or .c3d"},
       {{"reduce", (dir / "in.txt").string(), "-o", (dir / "k.json").string()},
-       "unknown input format '.txt'; expected .bvh, .json, .c3d or .amc"},
+       "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
   };
   for (const auto& [arguments, message] : cases) {
     const RunResult run = run_keyfit(arguments);

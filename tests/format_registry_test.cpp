@@ -154,7 +154,8 @@ TEST(FormatRegistry, BuiltinDescriptors) {
   const FormatDescriptor& gltf = formats[4];
   EXPECT_EQ(gltf.name, "glTF");
   EXPECT_EQ(gltf.extensions, (std::vector<std::string>{".gltf", ".glb"}));
-  EXPECT_FALSE(gltf.reads.clip || gltf.reads.markers || gltf.reads.skeleton);
+  EXPECT_TRUE(gltf.reads.clip);  // glTF is read as a clip (docs/gltf.md, "Reading glTF")
+  EXPECT_FALSE(gltf.reads.markers || gltf.reads.skeleton || gltf.reads.keys);
   EXPECT_TRUE(gltf.writes.dense && gltf.writes.quaternion_keys);
   EXPECT_FALSE(gltf.writes.keys || gltf.writes.markers);
   EXPECT_TRUE(gltf.curve_models.empty());
@@ -191,7 +192,7 @@ TEST(FormatRegistry, LooksUpByExtensionInAnyCase) {
   EXPECT_EQ(registry.dense_writer("q.gltf"), &registry.formats()[4]);
   EXPECT_EQ(registry.quaternion_keys_writer("q.bvh"), nullptr);
   EXPECT_EQ(registry.quaternion_keys_writer("q.json"), nullptr);
-  EXPECT_EQ(registry.clip_reader("q.glb"), nullptr);
+  EXPECT_EQ(registry.clip_reader("q.glb"), &registry.formats()[4]);
   EXPECT_EQ(registry.clip_reader("k.json"), &registry.formats()[1]);  // its sampled curves
   EXPECT_EQ(registry.keys_reader("k.JSON"), &registry.formats()[1]);
   EXPECT_EQ(registry.keys_reader("c.bvh"), nullptr);
@@ -204,7 +205,7 @@ TEST(FormatRegistry, LooksUpByExtensionInAnyCase) {
 // The program's messages (tests/cli_test.cpp runs them) come from these.
 TEST(FormatRegistry, BuiltinMessages) {
   const FormatRegistry& registry = builtin_formats();
-  EXPECT_EQ(registry.clip_reader_extensions(), ".bvh, .json, .c3d or .amc");
+  EXPECT_EQ(registry.clip_reader_extensions(), ".bvh, .json, .gltf, .glb, .c3d or .amc");
   EXPECT_EQ(registry.skeleton_reader_extensions(), ".asf");
   EXPECT_EQ(registry.keys_reader_extensions(), ".json");
   EXPECT_EQ(registry.dense_writer_extensions(), ".bvh, .anim, .csv, .gltf, .glb or .c3d");
@@ -213,7 +214,7 @@ TEST(FormatRegistry, BuiltinMessages) {
   EXPECT_EQ(registry.reduction_writer_extensions(),
             ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv or .c3d");
   EXPECT_EQ(read_clip("walk.txt").error().message,
-            "walk.txt: unknown input format '.txt'; expected a .bvh, .json, .c3d or .amc file");
+            "walk.txt: unknown input format '.txt'; expected a .bvh, .json, .gltf, .glb, .c3d or .amc file");
   EXPECT_EQ(read_keyed_clip("walk.bvh").error().message,
             "walk.bvh: unknown keys format '.bvh'; expected a .json file");
   EXPECT_EQ(write_clip(Clip{}, "out.txt").error().message,
@@ -310,7 +311,7 @@ TEST(FormatRegistry, RefusesAnInconsistentDescriptor) {
 
 TEST(FormatRegistry, FakeFormatReadsAndWritesThroughTheRegistry) {
   const FormatRegistry registry = registry_with_fake();
-  EXPECT_EQ(registry.clip_reader_extensions(), ".bvh, .json, .c3d, .amc or .fake");
+  EXPECT_EQ(registry.clip_reader_extensions(), ".bvh, .json, .gltf, .glb, .c3d, .amc or .fake");
   EXPECT_EQ(registry.reduction_writer_extensions(),
             ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .fake (keys), .bvh, .csv or "
             ".c3d");
