@@ -132,7 +132,7 @@ bool copy_shared(std::string_view sub, std::string_view name, const fs::path& se
   return true;
 }
 
-// The formats of the test, one row each: BVH, the key file, AMC (with its ASF) and C3D. To
+// The formats of the test, one row each: BVH, the key file, AMC (with its ASF), glTF and C3D. To
 // add a reader's format, add its row like theirs.
 std::vector<Damaged> damaged_formats() {
   return {
@@ -161,6 +161,17 @@ std::vector<Damaged> damaged_formats() {
        {".asf"},
        true,
        amc_cut_at_frame_end},
+      // A glTF keyfit writes (binary: its chunks are checked; a flipped float is another value).
+      {"glb",
+       "bvh",
+       [](const fs::path& seed) {
+         const fs::path bvh = testing::mocap_dir("bvh") / "bandai1_dash_normal_001.bvh";
+         return testing::run_keyfit({"reduce", bvh.string(), "-o", seed.string(), "-q"})
+                    .exit_code == 0;
+       },
+       {"convert", "{in}", "{out}.bvh"},
+       {},
+       false},
       {"c3d",
        "c3d",
        [](const fs::path& seed) {
