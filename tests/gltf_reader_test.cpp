@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "io/gltf_source.h"
 #include "keyfit/conform.h"
 #include "keyfit/io/formats.h"
 #include "keyfit/kinematics.h"
@@ -209,9 +210,38 @@ TEST(GltfReader, MalformedDocumentsNameThePlace) {
                                       "has only"),
             std::string::npos)
       << clip.error().message;
+  b = three_interpolations();
+  b.doc["nodes"][0]["name"] = 5;
+  Result<Clip> typed = read_text(b.text(), "typed.gltf");
+  ASSERT_FALSE(typed);
+  EXPECT_NE(typed.error().message.find("typed.gltf: malformed glTF: "), std::string::npos)
+      << typed.error().message;
+  b = three_interpolations();
+  b.doc["accessors"][0] = "x";
+  EXPECT_FALSE(read_text(b.text(), "typed.gltf"));
+  b = three_interpolations();
+  b.doc["animations"][0]["channels"] = {7};
+  EXPECT_FALSE(read_text(b.text(), "typed.gltf"));
   Result<Clip> garbage = read_text("{\"asset\": [", "garbage.gltf");
   ASSERT_FALSE(garbage);
   EXPECT_NE(garbage.error().message.find("garbage.gltf: not glTF"), std::string::npos);
+}
+
+TEST(GltfReader, LimitsHaveTheirOwnMessages) {
+  const fs::path path = scratch_dir() / "limits.gltf";
+  write_file(path, three_interpolations().text());
+  const auto message = [&](gltf::ReadLimits limits) {
+    Result<Clip> clip = gltf::read(path, limits);
+    return clip ? std::string("read") : clip.error().message;
+  };
+  const std::string name = path.string() + ": ";
+  EXPECT_EQ(message({.max_nodes = 2}), name + "nodes: 3 nodes are more than the limit of 2");
+  EXPECT_EQ(message({.max_samples = 20}),
+            name + "animations[0]: 5 frames of 12 channels are more than the limit of 20 samples");
+  EXPECT_EQ(message({.max_elements = 2}), name + "accessors[4].count: 6 elements; expected 1 to 2");
+  EXPECT_EQ(message({.max_depth = 2}),
+            name + "byte 14: arrays and objects are nested more than 2 deep (the limit)");
+  EXPECT_EQ(message({.max_bytes = 100}).rfind(name + "the file is ", 0), 0u);
 }
 
 struct Written {
@@ -289,7 +319,9 @@ TEST(GltfReader, MissingBinAndTruncatedGlbAreErrors) {
   write_file(dir / "cut.glb", bytes.substr(0, bytes.size() / 2));
   const testing::RunResult run = run_keyfit({"info", (dir / "cut.glb").string()});
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find((dir / "cut.glb").string() + ": byte 8: the header says"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find((dir / "cut.glb").string() + ": byte 8: the header says"),
+            std::string::npos)
+      << run.err;
   write_file(dir / "tiny.glb", bytes.substr(0, 10));
   Result<Clip> tiny = read_clip(dir / "tiny.glb");
   ASSERT_FALSE(tiny);

@@ -487,9 +487,7 @@ void sample(const Layout& layout, const Scene& scene, double start, Clip& clip) 
   }
 }
 
-}  // namespace
-
-Result<Clip> read(const std::filesystem::path& path, const ReadLimits& limits) {
+Result<Clip> read_checked(const std::filesystem::path& path, const ReadLimits& limits) {
   Result<Source> source = Source::load(path, limits);
   if (!source) return source.error();
   Clip clip;
@@ -528,6 +526,18 @@ Result<Clip> read(const std::filesystem::path& path, const ReadLimits& limits) {
   sample(layout, *scene, start, clip);
   for (std::string& warning : clip.warnings) warning = path.string() + ": " + warning;
   return clip;
+}
+
+}  // namespace
+
+Result<Clip> read(const std::filesystem::path& path, const ReadLimits& limits) {
+  // The checks above look at every member they use; a member of an unexpected JSON type that
+  // they do not (a name that is a number) makes nlohmann_json throw, which ends here.
+  try {
+    return read_checked(path, limits);
+  } catch (const nlohmann::json::exception& e) {
+    return Error{fmt::format("{}: malformed glTF: {}", path.string(), e.what())};
+  }
 }
 
 }  // namespace keyfit::gltf
