@@ -167,6 +167,23 @@ TEST(GltfReader, UnnamedNodesWithoutSkinAreTheAnimatedTree) {
   EXPECT_NEAR(value(*clip, "node1.Xrotation", 4), 60, 1e-4);
 }
 
+TEST(GltfReader, ForeignFileComparesWithItsBvh) {
+  Builder b = three_interpolations();
+  for (json& node : b.doc["nodes"]) node.erase("name");
+  const fs::path dir = scratch_dir();
+  write_file(dir / "foreign.gltf", b.text());
+  const std::string gltf = (dir / "foreign.gltf").string();
+  const std::string bvh = (dir / "foreign.bvh").string();
+  ASSERT_EQ(run_keyfit({"convert", gltf, bvh}).exit_code, 0);
+  // The BVH declares no unit: given as metres, nothing is rescaled; the channels are the same.
+  const testing::RunResult run = run_keyfit({"compare", bvh, gltf, "--length-unit", "m", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json c = json::parse(run.out);
+  EXPECT_EQ(c["adjustments"], json::array({"length unit of A: m (given)"})) << c["adjustments"];
+  EXPECT_LT(c["totals"]["world"]["max"].get<double>(), 1e-12);
+  EXPECT_EQ(c["totals"]["world"]["joints"], 3);
+}
+
 void expect_error(const Builder& b, const std::string& where) {
   Result<Clip> clip = read_text(b.text(), "bad.gltf");
   ASSERT_FALSE(clip) << where;
