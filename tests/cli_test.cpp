@@ -418,7 +418,8 @@ TEST(Cli, UnknownExtensionMessagesNameTheKnownFormats) {
     std::vector<std::string> arguments;
     std::string message;
   } cases[] = {
-      {{"info", (dir / "in.txt").string()}, "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
+      {{"info", (dir / "in.txt").string()},
+       "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
       {{"convert", (dir / "in.txt").string(), (dir / "o.bvh").string()},
        "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
       {{"convert", input.string(), text},

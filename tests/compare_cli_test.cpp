@@ -218,8 +218,9 @@ TEST(CompareCli, UsageErrors) {
   const fs::path dir = scratch_dir();
   const std::string a = write_bvh(dir, "a.bvh", kFrames).string();
   expect_usage_error({"compare", a}, "B is required");
-  expect_usage_error({"compare", a, "b.txt"},
-                     "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc");
+  expect_usage_error(
+      {"compare", a, "b.txt"},
+      "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc");
   expect_usage_error({"compare", a, a, "--top", "-1"},
                      "--top: expected a number of rows, 0 or more (0: all), got -1");
   expect_usage_error({"compare", a, a, "--fps", "30"},

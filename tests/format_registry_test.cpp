@@ -214,7 +214,8 @@ TEST(FormatRegistry, BuiltinMessages) {
   EXPECT_EQ(registry.reduction_writer_extensions(),
             ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv or .c3d");
   EXPECT_EQ(read_clip("walk.txt").error().message,
-            "walk.txt: unknown input format '.txt'; expected a .bvh, .json, .gltf, .glb, .c3d or .amc file");
+            "walk.txt: unknown input format '.txt'; expected a .bvh, .json, .gltf, .glb, .c3d or "
+            ".amc file");
   EXPECT_EQ(read_keyed_clip("walk.bvh").error().message,
             "walk.bvh: unknown keys format '.bvh'; expected a .json file");
   EXPECT_EQ(write_clip(Clip{}, "out.txt").error().message,
