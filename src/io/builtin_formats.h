@@ -27,7 +27,8 @@ FormatDescriptor descriptor();  // C3D: reads and writes marker clips
 }  // namespace c3d
 
 namespace gltf {
-FormatDescriptor descriptor();  // glTF 2.0 (.gltf + .bin, .glb): writes clips, quaternion keys
+FormatDescriptor
+descriptor();  // glTF 2.0 (.gltf + .bin, .glb): reads clips, writes clips and quaternion keys
 }  // namespace gltf
 
 namespace asf_amc {

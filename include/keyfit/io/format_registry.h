@@ -156,9 +156,9 @@ class FormatRegistry {
 // Adds keyfit's own formats: BVH (reads and writes clips), keyfit's key file (.json, writes
 // and reads keys, and reads as a clip its curves sampled at every frame), Maya .anim (writes keys
 // and clips), CSV (writes clips and markers), glTF 2.0 (.gltf with its .bin, and .glb; writes
-// clips and quaternion keys), C3D (reads and writes markers), ASF (reads skeletons) and AMC
-// (reads clips, with their ASF and a frame rate). Each format's file defines a function that
-// returns its descriptor (src/io/builtin_formats.h), and this calls them from one list.
+// clips and quaternion keys, reads clips), C3D (reads and writes markers), ASF (reads skeletons)
+// and AMC (reads clips, with their ASF and a frame rate). Each format's file defines a function
+// that returns its descriptor (src/io/builtin_formats.h), and this calls them from one list.
 // Self-registration by static initialisers would need no list, but the linker leaves out an
 // object file of a static library (.a) that nothing references, and its format with it, without
 // a word.
