@@ -28,6 +28,7 @@ targets=(
   "asf_fuzz        asf        asf-amc/*.asf  shrink_head"
   "amc_fuzz        amc        asf-amc/*.amc  shrink_amc"
   "c3d_fuzz        c3d        c3d/*.c3d      shrink_c3d"
+  "gltf_fuzz       gltf       bvh/*.bvh      glb_of_bvh"
 )
 
 # A shared BVH as a seed: the hierarchy and its first three frames ("Frames:" adjusted), so a
@@ -86,6 +87,13 @@ PY
 }
 
 # Anything else: the first max_len bytes.
+# A shared BVH's first frames (shrink_bvh) converted to a .glb.
+glb_of_bvh() {  # SOURCE DESTINATION
+  shrink_bvh "$1" "$2.bvh" && "$program" convert "$2.bvh" "$2.glb" >/dev/null 2>&1 &&
+    mv "$2.glb" "$2"
+  rm -f "$2.bvh"
+}
+
 shrink_head() {  # SOURCE DESTINATION
   head -c "$max_len" "$1" >"$2"
 }

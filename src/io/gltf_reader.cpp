@@ -296,8 +296,8 @@ void sample(const Layout& layout, const Scene& scene, double start, Clip& clip) 
   }
 }
 
-Result<Clip> read_checked(const std::filesystem::path& path, const ReadLimits& limits) {
-  Result<Source> source = Source::load(path, limits);
+Result<Clip> read_checked(Result<Source> source, const std::filesystem::path& path,
+                          const ReadLimits& limits) {
   if (!source) return source.error();
   Clip clip;
   Result<Scene> scene = read_scene(*source, limits, clip.warnings);
@@ -343,7 +343,16 @@ Result<Clip> read(const std::filesystem::path& path, const ReadLimits& limits) {
   // The checks above look at every member they use; a member of an unexpected JSON type that
   // they do not (a name that is a number) makes nlohmann_json throw, which ends here.
   try {
-    return read_checked(path, limits);
+    return read_checked(Source::load(path, limits), path, limits);
+  } catch (const nlohmann::json::exception& e) {
+    return Error{fmt::format("{}: malformed glTF: {}", path.string(), e.what())};
+  }
+}
+
+Result<Clip> parse(const std::string& bytes, const std::filesystem::path& path,
+                   const ReadLimits& limits) {
+  try {
+    return read_checked(Source::parse(bytes, path, limits), path, limits);
   } catch (const nlohmann::json::exception& e) {
     return Error{fmt::format("{}: malformed glTF: {}", path.string(), e.what())};
   }

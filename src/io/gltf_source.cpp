@@ -156,13 +156,22 @@ Result<std::uint64_t> index_member(const Source& source, const nlohmann::json& o
 Result<Source> Source::load(const std::filesystem::path& path, const ReadLimits& limits) {
   Result<std::string> bytes = read_text_file(path, limits.max_bytes);
   if (!bytes) return bytes.error();
+  return parse(*bytes, path, limits);
+}
+
+Result<Source> Source::parse(const std::string& file, const std::filesystem::path& path,
+                             const ReadLimits& limits) {
+  if (file.size() > limits.max_bytes) {
+    return Error{fmt::format("{}: the file is {} bytes, more than the limit of {} bytes",
+                             path.string(), file.size(), limits.max_bytes)};
+  }
   Source source;
   source.path_ = path;
   source.limits_ = limits;
-  std::string_view text = *bytes;
+  std::string_view text = file;
   std::optional<std::string_view> bin;
-  if (bytes->size() >= 4 && u32_at(*bytes, 0) == 0x46546C67) {
-    Result<Glb> glb = split_glb(path, *bytes);
+  if (file.size() >= 4 && u32_at(file, 0) == 0x46546C67) {
+    Result<Glb> glb = split_glb(path, file);
     if (!glb) return glb.error();
     text = glb->json;
     bin = glb->bin;

@@ -28,6 +28,9 @@ struct ReadLimits {
 class Source {
  public:
   static Result<Source> load(const std::filesystem::path& path, const ReadLimits& limits);
+  // The same from the file's bytes; `path` names it and locates relative buffer URIs.
+  static Result<Source> parse(const std::string& bytes, const std::filesystem::path& path,
+                              const ReadLimits& limits);
 
   const nlohmann::json& json() const { return json_; }
   // "walk.glb: <where>: <what>"
@@ -59,5 +62,8 @@ Result<std::uint64_t> index_member(const Source& source, const nlohmann::json& o
 
 // The clip of a glTF file (gltf_reader.cpp; docs/gltf.md, "Reading glTF").
 Result<Clip> read(const std::filesystem::path& path, const ReadLimits& limits);
+// The same from the file's bytes (for the fuzzer); `path` names it and locates .bin files.
+Result<Clip> parse(const std::string& bytes, const std::filesystem::path& path,
+                   const ReadLimits& limits);
 
 }  // namespace keyfit::gltf
