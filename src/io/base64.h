@@ -2,6 +2,7 @@
 // formats (the HTML report).
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -10,6 +11,9 @@
 namespace keyfit::io {
 
 std::string base64(std::string_view bytes);
+// The bytes of standard or URL-safe base64, padding optional (glTF's data: URIs); unset for a
+// character of neither alphabet.
+std::optional<std::string> base64_decode(std::string_view text);
 
 // The numbers as little-endian IEEE floats (float32 rounds each value), then base64.
 std::string base64_float32(std::span<const double> values);

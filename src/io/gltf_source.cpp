@@ -9,6 +9,8 @@
 #include <cstring>
 #include <optional>
 
+#include "base64.h"
+#include "json_depth.h"
 #include "keyfit/io/file.h"
 
 namespace keyfit::gltf {
@@ -20,56 +22,6 @@ std::uint32_t u32_at(std::string_view bytes, std::size_t at) {
   std::uint32_t value = 0;
   std::memcpy(&value, bytes.data() + at, 4);
   return value;
-}
-
-// The byte where nesting first goes deeper than `max_depth`, checked before parsing.
-std::optional<std::size_t> too_deep(std::string_view text, int max_depth) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > max_depth) return i;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return std::nullopt;
-}
-
-std::optional<std::string> decode_base64(std::string_view text) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    if (c == '+' || c == '-') return 62;
-    if (c == '/' || c == '_') return 63;
-    return -1;
-  };
-  while (!text.empty() && text.back() == '=') text.remove_suffix(1);
-  std::string out;
-  out.reserve(text.size() * 3 / 4);
-  std::uint32_t bits = 0;
-  int held = 0;
-  for (char c : text) {
-    const int v = value(c);
-    if (v < 0) return std::nullopt;
-    bits = (bits << 6) | static_cast<std::uint32_t>(v);
-    held += 6;
-    if (held >= 8) {
-      held -= 8;
-      out.push_back(static_cast<char>((bits >> held) & 0xFF));
-    }
-  }
-  return out;
 }
 
 // A relative URI's percent-escapes decoded; unset for a malformed escape.
@@ -176,7 +128,7 @@ Result<Source> Source::parse(const std::string& file, const std::filesystem::pat
     text = glb->json;
     bin = glb->bin;
   }
-  if (std::optional<std::size_t> byte = too_deep(text, limits.max_depth)) {
+  if (std::optional<std::size_t> byte = io::too_deep(text, limits.max_depth)) {
     return Error{
         fmt::format("{}: byte {}: arrays and objects are nested more than {} deep (the "
                     "limit)",
@@ -220,7 +172,8 @@ Result<std::string> Source::buffer_bytes(const nlohmann::json& buffer, std::size
       if (comma == std::string::npos || uri.substr(0, comma).find(";base64") == std::string::npos) {
         return error(where + ".uri", "a data: URI that is not base64");
       }
-      std::optional<std::string> decoded = decode_base64(std::string_view(uri).substr(comma + 1));
+      std::optional<std::string> decoded =
+          io::base64_decode(std::string_view(uri).substr(comma + 1));
       if (!decoded) return error(where + ".uri", "the data: URI's base64 is malformed");
       bytes = std::move(*decoded);
     } else {

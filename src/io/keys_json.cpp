@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "builtin_formats.h"
+#include "json_depth.h"
 #include "keyfit/io/file.h"
 
 namespace keyfit::keys_json {
@@ -113,30 +114,6 @@ std::optional<ChannelType> channel_named(std::string_view name) {
   for (int i = 0; i < 6; ++i) {
     const auto type = static_cast<ChannelType>(i);
     if (channel_name(type) == name) return type;
-  }
-  return std::nullopt;
-}
-
-// The byte where nesting first goes deeper than `max_depth`, if it does: checked before the
-// parser builds anything.
-std::optional<std::size_t> too_deep(std::string_view text, int max_depth) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') {
-        ++i;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > max_depth) return i;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
   }
   return std::nullopt;
 }
@@ -543,7 +520,7 @@ Result<KeyedClip> parse_with(std::string_view text, std::string_view name, const
                              const Skeleton* skeleton) {
   if (text.size() > limits.max_bytes) return size_limit(name, text.size(), limits.max_bytes);
   if (text.empty()) return Error{fmt::format("{}: the file is empty; expected a key file", name)};
-  if (const std::optional<std::size_t> byte = too_deep(text, limits.max_depth)) {
+  if (const std::optional<std::size_t> byte = io::too_deep(text, limits.max_depth)) {
     return Error{
         fmt::format("{}: byte {}: arrays and objects are nested more than {} deep (the "
                     "limit)",
