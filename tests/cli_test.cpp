@@ -560,7 +560,8 @@ TEST(Cli, ReduceWritesKeysAndFittedClip) {
   const fs::path keys = dir / "walk.keys.json";
   const fs::path fitted = dir / "walk.fitted.bvh";
   const RunResult run = run_keyfit(
-      {"reduce", input.string(), "-o", keys.string(), "-o", fitted.string(), "--method", "paper"});
+      {"reduce", input.string(), "-o", keys.string(), "-o", fitted.string(), "--method", "paper",
+       "--progress", "none"});  // a slow (sanitizer) build may pass the progress's 1.5 s
   SCOPED_TRACE(describe(run));
   ASSERT_EQ(run.exit_code, 0);
   EXPECT_EQ(run.err, "");
@@ -790,7 +791,9 @@ TEST(Cli, ReduceRefusesTheSameOutputSpelledTwoWays) {
 // Runs `keyfit reduce input -o output` with more options, expecting success.
 RunResult reduce_ok(const fs::path& input, const fs::path& output,
                     const std::vector<std::string>& options) {
-  std::vector<std::string> arguments = {"reduce", input.string(), "-o", output.string()};
+  // No progress: a slow (sanitizer) build may pass its 1.5 s.
+  std::vector<std::string> arguments = {"reduce",        input.string(), "-o",
+                                        output.string(), "--progress",   "none"};
   arguments.insert(arguments.end(), options.begin(), options.end());
   const RunResult run = run_keyfit(arguments);
   EXPECT_EQ(run.exit_code, 0) << describe(run);

@@ -170,14 +170,14 @@ class BatchRun {
         jobs_(jobs),
         scratch_(scratch),
         results_(files_.size()),
-        progress_(progress_style(request.quiet), static_cast<int>(files_.size()), total_bytes()) {}
+        progress_(request.progress, static_cast<int>(files_.size()), total_bytes()) {}
 
   void run() {
     std::size_t next = 0;
     while (next < files_.size() || !running_.empty()) {
       while (static_cast<int>(running_.size()) < jobs_ && next < files_.size()) start(next++);
       if (running_.empty()) continue;
-      const bool bar = progress_style(request_.quiet) == ProgressStyle::bar;
+      const bool bar = request_.progress == ProgressStyle::bar;
       std::optional<WorkerExit> ended = next_worker_exit(!bar);
       if (!ended) {
         progress_.tick();

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "progress.h"
 #include "settings_file.h"
 
 namespace keyfit::cli {
@@ -17,12 +18,12 @@ struct BatchRequest {
   int jobs = 0;                      // --jobs; 0 = one per core
   std::string summary;               // --summary FILE.json; empty when not asked
   bool skip_existing = false;
-  std::string shard;         // --shard I/N; empty = every input
-  std::string settings;      // --settings FILE; empty when not given
-  bool quiet = false;        // no progress
-  bool paper = false;        // the command line asks for --method paper
-  OptionValues options;      // the fitting options given on the command line
-  SettableOptions settable;  // the options a settings file may set
+  std::string shard;                             // --shard I/N; empty = every input
+  std::string settings;                          // --settings FILE; empty when not given
+  ProgressStyle progress = ProgressStyle::none;  // --progress, with --quiet
+  bool paper = false;                            // the command line asks for --method paper
+  OptionValues options;                          // the fitting options given on the command line
+  SettableOptions settable;                      // the options a settings file may set
 };
 
 // Decides whether a `reduce` command line is a batch: more than one input, an input that is a

@@ -12,7 +12,6 @@ namespace {
 
 constexpr int kBarWidth = 24;
 constexpr auto kRedraw = std::chrono::milliseconds(200);
-constexpr double kQuietStart = 1.5;  // seconds a single run goes without progress
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -25,7 +24,11 @@ std::string bar(double share) {
 
 }  // namespace
 
-ProgressStyle progress_style(bool quiet) {
+std::optional<ProgressStyle> progress_style(std::string_view choice, bool quiet) {
+  if (choice == "bar") return ProgressStyle::bar;
+  if (choice == "lines") return ProgressStyle::lines;
+  if (choice == "none") return ProgressStyle::none;
+  if (choice != "auto") return std::nullopt;
   if (quiet) return ProgressStyle::none;
   return isatty(STDERR_FILENO) ? ProgressStyle::bar : ProgressStyle::lines;
 }
@@ -79,14 +82,14 @@ void BatchProgress::finish() {
   }
 }
 
-RunProgress::RunProgress(ProgressStyle style, std::string name)
-    : style_(style), name_(std::move(name)) {}
+RunProgress::RunProgress(ProgressStyle style, std::string name, double quiet_start)
+    : style_(style), name_(std::move(name)), quiet_start_(quiet_start) {}
 
 void RunProgress::update(double done) {
   if (style_ == ProgressStyle::none) return;
   const std::lock_guard lock(mutex_);
   const double elapsed = seconds_since(start_);
-  if (elapsed < kQuietStart) return;
+  if (elapsed < quiet_start_) return;
   done = std::clamp(done, 0.0, 1.0);
   const std::string left = done > 0 ? human_duration(elapsed * (1 - done) / done) : "--";
   if (style_ == ProgressStyle::bar) {

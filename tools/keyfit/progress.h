@@ -5,14 +5,21 @@
 #include <chrono>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace keyfit::cli {
 
 enum class ProgressStyle { bar, lines, none };
 
-// bar on a terminal, lines elsewhere; none when `quiet`.
-ProgressStyle progress_style(bool quiet);
+// Seconds a single run goes without progress under --progress auto.
+inline constexpr double kProgressQuietStart = 1.5;
+
+// --progress auto|bar|lines|none. auto: a bar when standard error is a terminal, plain lines
+// when it is not, none with --quiet; the others as named (they win over --quiet). Unset for
+// another name.
+std::optional<ProgressStyle> progress_style(std::string_view choice, bool quiet);
 
 // A batch's progress: files done of the total, frames a second, and the time left, estimated
 // from the input bytes still to do at the rate of those done.
@@ -39,11 +46,11 @@ class BatchProgress {
   std::chrono::steady_clock::time_point drawn_{};
 };
 
-// A single long fit's progress: nothing for its first 1.5 s, then the bar (or a plain line
-// every 10%) with the share done and the time left.
+// A single fit's progress: the bar (or a plain line every 10%) with the share done and the
+// time left; nothing for the first `quiet_start` seconds, so that a short run prints none.
 class RunProgress {
  public:
-  RunProgress(ProgressStyle style, std::string name);
+  RunProgress(ProgressStyle style, std::string name, double quiet_start);
   // `done` from 0 to 1; called from any thread.
   void update(double done);
   void finish();
@@ -55,6 +62,7 @@ class RunProgress {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point drawn_{};
   int last_tenth_ = 0;
+  double quiet_start_ = 0.0;
   bool shown_ = false;
 };
 

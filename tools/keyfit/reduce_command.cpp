@@ -34,6 +34,7 @@ struct ReduceOptions {
   InputOptions input_options;
   bool direct_evaluation = false;
   bool quiet = false;
+  std::string progress = "auto";  // --progress auto|bar|lines|none
   // Options that only one method reads, to refuse them with the other.
   std::vector<const CLI::Option*> default_only;
   std::vector<const CLI::Option*> paper_only;
@@ -315,11 +316,12 @@ int run_reduce(ReduceOptions options) {
 
   ReduceSettings settings = settings_of(options);
   settings.forms = forms;
-  // A bar on a terminal once the fit has run 1.5 s; never plain lines, so that a single run's
-  // standard error stays as it was (only warnings and errors) in logs and scripts.
-  const ProgressStyle style = progress_style(options.quiet);
-  RunProgress progress(style == ProgressStyle::bar ? style : ProgressStyle::none,
-                       std::filesystem::path(options.input).filename().string());
+  // --progress auto shows nothing for the first 1.5 s, so that a short run's standard error
+  // holds only warnings and errors; a style asked for by name shows from the start.
+  const double quiet_start = options.progress == "auto" ? kProgressQuietStart : 0.0;
+  RunProgress progress(
+      progress_style(options.progress, options.quiet).value_or(ProgressStyle::none),
+      std::filesystem::path(options.input).filename().string(), quiet_start);
   settings.progress = [&progress](double share) { progress.update(share); };
   Result<Reduction> done = reduce(*read, settings);
   progress.finish();
@@ -377,7 +379,7 @@ BatchRequest batch_request(const ReduceOptions& options) {
   request.skip_existing = options.skip_existing;
   request.shard = options.shard;
   request.settings = options.settings_file;
-  request.quiet = options.quiet;
+  request.progress = progress_style(options.progress, options.quiet).value_or(ProgressStyle::none);
   request.paper = options.method == "paper";
   std::vector<const CLI::Option*> all = options.command->get_options();
   for (const CLI::App* group : options.command->get_subcommands({})) {
@@ -615,6 +617,14 @@ Command add_reduce_command(CLI::App& app) {
   CLI::Option* quiet =
       command->add_flag("-q,--quiet", options->quiet,
                         "Print the summary without the channel (or marker) table, and no progress");
+  CLI::Option* progress =
+      command
+          ->add_option("--progress", options->progress,
+                       "Progress on standard error: auto (a bar on a terminal, plain lines "
+                       "otherwise, none with -q; a single run shows it once it has taken 1.5 s), "
+                       "bar, lines or none")
+          ->capture_default_str()
+          ->check(CLI::IsMember({"auto", "bar", "lines", "none"}));
   CLI::Option* summary = command->get_option("--summary");
   auto* batch = command->add_option_group("batch (several inputs, a folder, or -o OUTDIR/)");
   options->batch_only = {
@@ -640,7 +650,8 @@ Command add_reduce_command(CLI::App& app) {
                        "(docs/batch.md)")
           ->type_name("FILE.json"),
   };
-  options->not_forwarded = {inputs, outputs, summary, report, quiet, command->get_help_ptr()};
+  options->not_forwarded = {
+      inputs, outputs, summary, report, quiet, progress, command->get_help_ptr()};
   options->command = command;
   for (const CLI::Option* option : fitting->get_options()) options->default_only.push_back(option);
   for (const CLI::Option* option : group->get_options()) options->paper_only.push_back(option);
