@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace keyfit {
@@ -153,6 +154,22 @@ void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& 
   std::vector<double> values;
   gather_frame(clip, frame, values);
   joint_positions(clip.skeleton, values, world);
+}
+
+double body_size(const Skeleton& skeleton) {
+  const std::size_t n = skeleton.joints.size();
+  if (n == 0) return 0.0;
+  std::vector<Eigen::Vector3d> rest(n);
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d high = -low;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Joint& joint = skeleton.joints[j];
+    const Eigen::Vector3d offset(joint.offset[0], joint.offset[1], joint.offset[2]);
+    rest[j] = joint.parent < 0 ? offset : rest[joint.parent] + offset;
+    low = low.cwiseMin(rest[j]);
+    high = high.cwiseMax(rest[j]);
+  }
+  return (high - low).maxCoeff();
 }
 
 }  // namespace keyfit

@@ -144,6 +144,7 @@ Status ReduceSettings::validate() const {
   if (Status s = automatic.validate(); !s) return s;
   if (Status s = prefilter.validate(); !s) return s;
   if (Status s = gaps.validate(); !s) return s;
+  if (Status s = contacts.validate(); !s) return s;
   if (Status s = validate_paper_options(paper); !s) return s;
   if (!forms.euler && !forms.quaternion) {
     return Error{"forms must ask for Euler keys, quaternion keys or both"};

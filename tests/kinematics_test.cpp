@@ -5,6 +5,8 @@
 #include <array>
 #include <vector>
 
+#include "keyfit/sample.h"
+
 namespace keyfit {
 namespace {
 
@@ -190,6 +192,24 @@ TEST(Kinematics, ClipFrameMatchesTheValuesForm) {
   ASSERT_EQ(from_clip.size(), from_values.size());
   for (std::size_t j = 0; j < from_clip.size(); ++j) expect_near(from_clip[j], from_values[j]);
   EXPECT_GT((from_clip[2] - Eigen::Vector3d(5, 15, 0)).norm(), 1.0);  // it did move
+}
+
+TEST(Kinematics, BodySizeIsTheRestPoseLargestExtent) {
+  EXPECT_EQ(body_size(Skeleton{}), 0.0);
+  Skeleton skeleton;
+  const auto add = [&skeleton](const char* name, int parent, std::array<double, 3> offset) {
+    Joint joint;
+    joint.name = name;
+    joint.parent = parent;
+    joint.offset = offset;
+    skeleton.joints.push_back(joint);
+  };
+  add("Hips", -1, {0, 90, 0});
+  add("Head", 0, {0, 80, 0});
+  add("Foot", 0, {10, -85, 5});
+  add("Hand", 1, {-60, -10, 0});
+  EXPECT_DOUBLE_EQ(body_size(skeleton), 165.0);  // y from 5 (Foot) to 170 (Head)
+  EXPECT_NEAR(body_size(make_sample_skeleton()), 175.0, 10.0);
 }
 
 }  // namespace

@@ -53,4 +53,10 @@ void gather_frame(const Clip& clip, int frame, std::vector<double>& values);
 // The same, reading the frame from the clip.
 void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& world);
 
+// The body's size, for thresholds that must serve every unit and scale: the largest extent of
+// the rest pose (every joint at its offsets, no rotation, end sites included) along any of the
+// three axes, in length units (about the height or the arm span of a T-pose: 175 for the
+// built-in sample, in cm). 0 for a skeleton without joints or whose joints all coincide.
+double body_size(const Skeleton& skeleton);
+
 }  // namespace keyfit

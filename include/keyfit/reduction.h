@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "keyfit/clip.h"
+#include "keyfit/contacts.h"
 #include "keyfit/keyed_clip.h"
 #include "keyfit/metrics.h"
 #include "keyfit/quaternion_keys.h"
@@ -83,6 +84,21 @@ struct QuaternionReduction {
   double max_joint_error = 0.0;
 };
 
+// Ground contacts (ContactSettings): found in the target (or given), the skating of the target
+// and of the curves over them, and how close the curves kept the contact joints.
+struct ContactFigures {
+  std::vector<ContactSpan> spans;  // sorted by joint, then first frame
+  int up_axis = 1;                 // 0 = x, 1 = y, 2 = z
+  bool kept = false;               // the fit held `tolerance` (ContactSettings::keep)
+  double tolerance = 0.0;          // length units
+  std::vector<Skating> input;      // the target's motion over the spans
+  std::vector<Skating> output;     // the curves' (Euler keys)
+  // The largest world distance between a contact joint from the curves and from the target at
+  // any frame of its contacts, and a frame where it occurs.
+  double max_error = 0.0;
+  int max_error_frame = 0;
+};
+
 struct Reduction {
   KeyedClip keyed;  // the Euler keys (KeyForms::euler); no channels when not asked
   std::optional<QuaternionReduction> quaternion;  // when KeyForms::quaternion
@@ -98,6 +114,8 @@ struct Reduction {
   // clip without joints.
   std::vector<JointError> joints;
   double max_joint_error = 0.0;  // the largest of joints[].max
+  // When the skeleton has contact joints (by name or ContactDetection::joints).
+  std::optional<ContactFigures> contacts;
   // The paper's method.
   int initial_keys = 0;
   double mean_iterations = 0.0;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string_view>
 
+#include "keyfit/contacts.h"
 #include "keyfit/fit/paper.h"
 #include "keyfit/result.h"
 
@@ -124,6 +125,8 @@ struct ReduceSettings {
   int threads = 0;
   KeyForms forms;  // At least one.
   GapFilling gaps;
+  // Ground contacts (contacts.h): found in the target and kept by the default method.
+  ContactSettings contacts;
   // Called with the share of the fit done, 0 to 1, for a progress display: by the paper's
   // method after each channel, by the default method after each stage. It may be called from
   // several fitting threads at once, so it must be thread safe. The result does not depend on
