@@ -51,3 +51,9 @@ endif()
 add_executable(keyfit_gap_filling gap_filling.cpp)
 target_link_libraries(keyfit_gap_filling PRIVATE keyfit_core CLI11::CLI11 keyfit_warnings)
 target_compile_definitions(keyfit_gap_filling PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
+
+# The automatic tolerance's floors, old against new, on every shared capture (default_floors.cpp).
+# Run: build/bench/keyfit_default_floors --help
+add_executable(keyfit_default_floors default_floors.cpp)
+target_link_libraries(keyfit_default_floors PRIVATE keyfit_core CLI11::CLI11 keyfit_warnings)
+target_compile_definitions(keyfit_default_floors PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")

@@ -156,16 +156,47 @@ void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& 
   joint_positions(clip.skeleton, values, world);
 }
 
+namespace {
+
+// The joint where the body branches: from a single root down through joints with one child
+// (a reference root at the origin above the hips, as some exporters write), the first with
+// more; -1 with several roots.
+int branching_joint(const Skeleton& skeleton) {
+  const int n = static_cast<int>(skeleton.joints.size());
+  std::vector<int> children(n, 0);
+  std::vector<int> only_child(n, -1);
+  int roots = 0;
+  for (int j = 0; j < n; ++j) {
+    const int parent = skeleton.joints[j].parent;
+    if (parent < 0) {
+      ++roots;
+      continue;
+    }
+    ++children[parent];
+    only_child[parent] = j;
+  }
+  if (roots != 1) return -1;
+  int joint = 0;
+  while (children[joint] == 1) joint = only_child[joint];
+  return children[joint] == 0 ? 0 : joint;  // a plain chain: all of it
+}
+
+}  // namespace
+
 double body_size(const Skeleton& skeleton) {
   const std::size_t n = skeleton.joints.size();
   if (n == 0) return 0.0;
+  const int body = branching_joint(skeleton);
   std::vector<Eigen::Vector3d> rest(n);
+  std::vector<unsigned char> inside(n, static_cast<unsigned char>(body < 0));
   Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d high = -low;
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = 0; j < n; ++j) {  // parents come before their children
     const Joint& joint = skeleton.joints[j];
     const Eigen::Vector3d offset(joint.offset[0], joint.offset[1], joint.offset[2]);
     rest[j] = joint.parent < 0 ? offset : rest[joint.parent] + offset;
+    if (static_cast<int>(j) == body || (joint.parent >= 0 && inside[joint.parent])) inside[j] = 1;
+    if (!inside[j]) continue;
     low = low.cwiseMin(rest[j]);
     high = high.cwiseMax(rest[j]);
   }

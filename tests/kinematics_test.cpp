@@ -210,6 +210,18 @@ TEST(Kinematics, BodySizeIsTheRestPoseLargestExtent) {
   add("Hand", 1, {-60, -10, 0});
   EXPECT_DOUBLE_EQ(body_size(skeleton), 165.0);  // y from 5 (Foot) to 170 (Head)
   EXPECT_NEAR(body_size(make_sample_skeleton()), 175.0, 10.0);
+
+  // A reference root far from the body (at the origin, the hips 400 away) is not the body.
+  Skeleton referenced;
+  Joint reference;
+  reference.name = "Reference";
+  referenced.joints.push_back(reference);
+  for (Joint joint : skeleton.joints) {
+    joint.parent += 1;
+    if (joint.parent == 0) joint.offset = {0, 90, -400};
+    referenced.joints.push_back(joint);
+  }
+  EXPECT_DOUBLE_EQ(body_size(referenced), 165.0);
 }
 
 }  // namespace

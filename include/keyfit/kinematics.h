@@ -56,7 +56,9 @@ void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& 
 // The body's size, for thresholds that must serve every unit and scale: the largest extent of
 // the rest pose (every joint at its offsets, no rotation, end sites included) along any of the
 // three axes, in length units (about the height or the arm span of a T-pose: 175 for the
-// built-in sample, in cm). 0 for a skeleton without joints or whose joints all coincide.
+// built-in sample, in cm). Joints above the one where the body branches (a reference root at
+// the origin with the hips as its only child) are left out: they are not the body. 0 for a
+// skeleton without joints or whose joints all coincide.
 double body_size(const Skeleton& skeleton);
 
 }  // namespace keyfit
