@@ -4,8 +4,8 @@
 //
 // Run: build/bench/keyfit_default_floors [--mocap DIR] [--old-rotation 0.05]
 //        [--old-translation 0.01] [--new-rotation R] [--new-translation-share S] [--markdown]
-// A floor given as a share of the body (translations, markers) is that share of body_size() for
-// joints and of the marker cloud's largest extent for markers.
+// New floors default to the library's. World errors (markers' errors for marker clips) are in
+// thousandths of the body's size (body_size, marker_cloud_size).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
@@ -63,9 +63,8 @@ Result<Row> measure(const Clip& clip, const Floors& floors) {
   ReduceSettings settings;
   settings.automatic.rotation_floor = floors.rotation;
   if (floors.translation) settings.automatic.translation_floor = *floors.translation;
-  if (floors.translation_share) {
-    settings.automatic.translation_floor = *floors.translation_share * body_size(clip.skeleton);
-  }
+  if (floors.translation_share)
+    settings.automatic.translation_floor_share = *floors.translation_share;
   Result<Reduction> done = reduce(clip, settings);
   if (!done) return done.error();
   Row row;
@@ -76,22 +75,28 @@ Result<Row> measure(const Clip& clip, const Floors& floors) {
   row.world_max = done->max_joint_error;
   double squares = 0;
   for (const JointError& joint : done->joints) squares += joint.rms * joint.rms;
-  row.world_rms = done->joints.empty() ? 0 : std::sqrt(squares / static_cast<double>(done->joints.size()));
+  row.world_rms =
+      done->joints.empty() ? 0 : std::sqrt(squares / static_cast<double>(done->joints.size()));
   row.marker_max = done->marker.max;
-  row.body = body_size(clip.skeleton);
+  row.body = clip.skeleton.joints.empty() ? marker_cloud_size(clip) : body_size(clip.skeleton);
+  if (clip.skeleton.joints.empty()) row.world_max = done->marker.max;  // markers: their error
+  if (clip.skeleton.joints.empty()) row.world_rms = done->marker.rms;
   return row;
 }
 
 void print(const char* name, const Row& a, const Row& b) {
-  const auto share = [](const Row& r) { return r.samples ? 100.0 * r.keys / static_cast<double>(r.samples) : 0.0; };
+  const auto share = [](const Row& r) {
+    return r.samples ? 100.0 * r.keys / static_cast<double>(r.samples) : 0.0;
+  };
   // World errors as shares of the body, in thousandths (0.175 cm for a 175 cm body).
   const auto permille = [](const Row& r, double error) {
     return r.body > 0 ? 1000.0 * error / r.body : 0.0;
   };
-  std::printf("| %s | %.0f | %d (%.1f%%) | %d (%.1f%%) | %.3f / %.3f | %.2f / %.2f | %.2f / %.2f |\n",
-              name, a.body, a.keys, share(a), b.keys, share(b), a.rotation_max, b.rotation_max,
-              permille(a, a.world_max), permille(b, b.world_max), permille(a, a.world_rms),
-              permille(b, b.world_rms));
+  std::printf(
+      "| %s | %.0f | %d (%.1f%%) | %d (%.1f%%) | %.3f / %.3f | %.2f / %.2f | %.2f / %.2f |\n", name,
+      a.body, a.keys, share(a), b.keys, share(b), a.rotation_max, b.rotation_max,
+      permille(a, a.world_max), permille(b, b.world_max), permille(a, a.world_rms),
+      permille(b, b.world_rms));
 }
 
 }  // namespace
@@ -101,9 +106,10 @@ int main(int argc, char** argv) {
   using namespace keyfit;
   CLI::App app{"keyfit's automatic tolerance floors, old against new, on every shared capture"};
   std::string mocap = KEYFIT_MOCAP_DIR;
-  Floors old_floors;
+  Floors old_floors;  // before issue 13
   old_floors.translation = 0.01;
   Floors new_floors;
+  new_floors.rotation = AutomaticTolerance{}.rotation_floor;
   app.add_option("--mocap", mocap, "The shared captures' folder");
   app.add_option("--old-rotation", old_floors.rotation, "Old rotation floor, degrees");
   app.add_option("--old-translation", old_floors.translation, "Old translation floor, units");
@@ -113,8 +119,10 @@ int main(int argc, char** argv) {
   app.add_option("--new-translation-share", new_floors.translation_share,
                  "New translation floor, a share of the body's size");
   CLI11_PARSE(app, argc, argv);
-  std::printf("| file | body | keys old | keys new | max rot. error deg old / new | max world "
-              "error, 0.1%% body, old / new | world RMS, 0.1%% body, old / new |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| file | body | keys old | keys new | max rot. error deg old / new | max world "
+      "error, 0.1%% body, old / new | world RMS, 0.1%% body, old / new "
+      "|\n|---|---|---|---|---|---|---|\n");
   for (const fs::path& path : shared_files(mocap)) {
     ReadOptions options;
     if (path.extension() == ".amc") options.skeleton = skeleton_for(path);

@@ -203,4 +203,27 @@ double body_size(const Skeleton& skeleton) {
   return (high - low).maxCoeff();
 }
 
+double marker_cloud_size(const Clip& clip) {
+  const Markers& markers = clip.markers;
+  std::vector<double> extents;
+  for (int f = 0; f < clip.frame_count; ++f) {
+    Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d high = -low;
+    int seen = 0;
+    for (int m = 0; m < markers.count(); ++m) {
+      if (!clip.marker_valid(m)[f]) continue;
+      const Eigen::Vector3d p(clip.marker_channel(m, 0)[f], clip.marker_channel(m, 1)[f],
+                              clip.marker_channel(m, 2)[f]);
+      low = low.cwiseMin(p);
+      high = high.cwiseMax(p);
+      ++seen;
+    }
+    if (seen >= 2) extents.push_back((high - low).maxCoeff());
+  }
+  if (extents.empty()) return 0.0;
+  const auto middle = extents.begin() + static_cast<std::ptrdiff_t>(extents.size() / 2);
+  std::nth_element(extents.begin(), middle, extents.end());
+  return *middle;
+}
+
 }  // namespace keyfit

@@ -94,8 +94,18 @@ Status AutomaticTolerance::validate() const {
                        "a positive number of degrees", rotation_floor);
       !s)
     return s;
-  return check(positive(translation_floor), "automatic.translation_floor",
-               "a positive number of length units", translation_floor);
+  if (translation_floor && !positive(*translation_floor)) {
+    return check(false, "automatic.translation_floor", "a positive number of length units",
+                 *translation_floor);
+  }
+  return check(positive(translation_floor_share) && translation_floor_share <= 0.1,
+               "automatic.translation_floor_share", "above 0 and at most 0.1 body sizes",
+               translation_floor_share);
+}
+
+double AutomaticTolerance::translation_floor_for(double size) const {
+  if (translation_floor) return *translation_floor;
+  return size > 0 ? translation_floor_share * size : 0.01;
 }
 
 Status Prefilter::validate() const {

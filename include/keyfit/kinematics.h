@@ -61,4 +61,9 @@ void joint_positions(const Clip& clip, int frame, std::vector<Eigen::Vector3d>& 
 // skeleton without joints or whose joints all coincide.
 double body_size(const Skeleton& skeleton);
 
+// The same for markers: the median over frames (with at least two markers seen) of the seen
+// markers' largest extent along any axis, so that walking across the room does not count.
+// 0 without such a frame.
+double marker_cloud_size(const Clip& clip);
+
 }  // namespace keyfit

@@ -62,11 +62,18 @@ struct AutomaticTolerance {
   // (default): sqrt(2 ln N) + 0.5 for N frames (4.3 at 1200 frames), just above the largest
   // excursion Gaussian noise reaches in N frames, so no key is spent on a noise sample.
   std::optional<double> jitter_factor;
-  // Lower bounds of the automatic tolerance, for clean data whose jitter is below the file's
-  // number precision; twice them is the narrowest band in which the curve follows the
-  // smoothed estimate. Degrees, > 0, default 0.05; length units, > 0, default 0.01.
-  double rotation_floor = 0.05;
-  double translation_floor = 0.01;
+  // Lower bounds of the automatic tolerance: what is invisible at the body's scale, so that a
+  // clean capture is not keyed to the last bit of its numbers (docs/default-method.md; measured
+  // in bench/README.md, "Default floors"). Below them a channel's jitter is not modelled; the
+  // bound alone is kept. Rotations: degrees, > 0, default 0.2. Translations and markers: length
+  // units, > 0; unset (default): translation_floor_share of the body's size (body_size in
+  // kinematics.h; for markers the marker cloud's, marker_cloud_size), 0.01 when that is 0.
+  double rotation_floor = 0.2;
+  std::optional<double> translation_floor;
+  double translation_floor_share = 0.001;  // > 0, at most 0.1; 1.75 mm for a 175 cm body
+
+  // The translation floor for a body of `size` length units (0: unknown).
+  double translation_floor_for(double size) const;
 
   Status validate() const;
 };

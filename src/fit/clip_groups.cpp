@@ -41,18 +41,17 @@ std::vector<std::vector<int>> key_groups(const Clip& clip, KeySharing sharing) {
 
 std::vector<ChannelTarget> targets_of(const ClipFitState& state, const std::vector<int>& group) {
   const Clip& target = state.result.target;
-  const AutomaticTolerance& automatic = state.settings.automatic;
   std::vector<ChannelTarget> targets;
   for (int c : group) {
-    const double floor = target.channel_kind(c) == ChannelKind::rotation
-                             ? automatic.rotation_floor
-                             : automatic.translation_floor;
+    const double band_floor = target.channel_kind(c) == ChannelKind::rotation
+                                  ? kTuning.band_floor_rotation
+                                  : kTuning.band_floor_translation;
     targets.push_back({target.channel(c),
                        state.tolerance[c],
                        state.result.channels[c].jitter,
                        state.slope_prior[c],
                        state.noisy[c] != 0,
-                       kTuning.band_floor_factor * floor,
+                       band_floor,
                        {}});
   }
   return targets;

@@ -7,6 +7,7 @@
 #include "fit/tolerance_stages.h"
 #include "keyfit/fit/filters.h"
 #include "keyfit/fit/signal.h"
+#include "keyfit/kinematics.h"
 
 namespace keyfit::fit {
 
@@ -107,14 +108,16 @@ void set_tolerances(ClipFitState& state) {
   const double automatic = options.automatic.jitter_factor.value_or(
       std::sqrt(2 * std::log(std::max(target.frame_count, 2))) + kTuning.jitter_factor_margin);
   state.jitter_factor = automatic;
+  state.rotation_floor = options.automatic.rotation_floor;
+  state.translation_floor = options.automatic.translation_floor_for(body_size(target.skeleton));
+  state.marker_floor = options.automatic.translation_floor_for(marker_cloud_size(target));
   const Kernel slope_kernel = derivative_kernel(gaussian_kernel(2.0));
   for (int c = 0; c < channels; ++c) {
     const double jitter = state.result.channels[c].jitter;
     const bool rotation = target.channel_kind(c) == ChannelKind::rotation;
     const std::optional<double>& given =
         rotation ? options.bounds.rotation : options.bounds.translation;
-    const double floor =
-        rotation ? options.automatic.rotation_floor : options.automatic.translation_floor;
+    const double floor = rotation ? state.rotation_floor : state.translation_floor;
     state.tolerance[c] = given ? *given : std::max(floor, automatic * jitter);
     state.noisy[c] = !given && automatic * jitter > floor;
     state.slope_prior[c] = filter(slope_kernel, target.channel(c));

@@ -68,7 +68,7 @@ struct Marker {
 Marker marker_of(const ClipFitState& state, int m, const std::vector<Run>& runs) {
   const Clip& target = state.result.target;
   const ReduceSettings& settings = state.settings;
-  const double floor = settings.automatic.translation_floor;
+  const double floor = state.marker_floor;
   Marker marker;
   double squares = 0;
   for (int axis = 0; axis < 3; ++axis) {
@@ -93,7 +93,7 @@ const Kernel& slope_kernel() {
 
 // The keys of one run, fitted to its frames alone.
 std::vector<MarkerKey> fit_run(const Marker& marker, const Run& run,
-                               const SelectionOptions& selection, double floor) {
+                               const SelectionOptions& selection) {
   const int length = run[1] - run[0] + 1;
   std::array<std::vector<double>, 3> priors;
   std::vector<ChannelTarget> targets;
@@ -105,7 +105,7 @@ std::vector<MarkerKey> fit_run(const Marker& marker, const Run& run,
                        marker.jitter[axis],
                        priors[axis],
                        marker.noisy[axis] != 0,
-                       kTuning.band_floor_factor * floor,
+                       kTuning.band_floor_translation,
                        {}});
   }
   const KeyTrack fit = fit_group(targets, length, selection);
@@ -200,10 +200,10 @@ std::array<std::array<double, 3>, 2> gap_slopes(const Run& before, const Run& af
 // One span: its runs' keys in order; each segment from one run's last key to the next run's
 // first is the bridge across their gap.
 MarkerSpan span_of(const Marker& marker, const std::vector<Run>& runs,
-                   const SelectionOptions& selection, double floor, int context) {
+                   const SelectionOptions& selection, int context) {
   std::vector<std::vector<MarkerKey>> keys;
   for (const Run& run : runs) {
-    keys.push_back(fit_run(marker, run, selection, floor));
+    keys.push_back(fit_run(marker, run, selection));
     key_frames_over(marker, run, keys.back());
   }
   // The bridges' ends: the keys either side of a gap leave and enter it with the spline's
@@ -244,7 +244,6 @@ MarkerFit fit_markers(const ClipFitState& state) {
   const int count = target.markers.count();
   const int max_gap = state.settings.gaps.max_frames_at(target.frame_time);
   const SelectionOptions selection = marker_selection(state);
-  const double floor = state.settings.automatic.translation_floor;
   const int context = std::max(4, static_cast<int>(std::lround(0.25 / target.frame_time)));
   MarkerFit fit;
   fit.keys.resize(count);
@@ -259,7 +258,7 @@ MarkerFit fit_markers(const ClipFitState& state) {
     MarkerKeys& keys = fit.keys[m];
     keys.name = target.markers.names[m];
     for (const std::vector<Run>& span : spans_of(runs, max_gap)) {
-      keys.spans.push_back(span_of(marker, span, selection, floor, context));
+      keys.spans.push_back(span_of(marker, span, selection, context));
       report.bridged += static_cast<int>(span.size()) - 1;
       for (std::size_t r = 1; r < span.size(); ++r) {
         report.filled_frames += span[r][0] - span[r - 1][1] - 1;

@@ -83,9 +83,8 @@ Track rotation_track_of(const ClipFitState& state, int j, double reach) {
   for (int f = 0; f < target.frame_count; ++f) {
     for (int i = 0; i < 4; ++i) track.data[i][f] = turns[f].coeffs()[i];  // x, y, z, w
   }
-  const AutomaticTolerance& automatic = state.settings.automatic;
   // A turn of a radians moves the components by about a / 2.
-  const double floor = automatic.rotation_floor * kRadiansPerDegree / 2;
+  const double floor = state.rotation_floor * kRadiansPerDegree / 2;
   const std::optional<double> given = rotation_bound(state, reach);
   double squares = 0;
   for (int i = 0; i < 4; ++i) {
@@ -132,10 +131,9 @@ Track translation_track_of(const ClipFitState& state, int j) {
   return track;
 }
 
-std::vector<ChannelTarget> targets_of(const State& state, const Track& track) {
-  const AutomaticTolerance& automatic = state.clip.settings.automatic;
-  const double floor = track.rotation ? automatic.rotation_floor * kRadiansPerDegree / 2
-                                      : automatic.translation_floor;
+std::vector<ChannelTarget> targets_of(const Track& track) {
+  const double band_floor = track.rotation ? kTuning.band_floor_rotation * kRadiansPerDegree / 2
+                                           : kTuning.band_floor_translation;
   std::vector<ChannelTarget> targets;
   for (std::size_t i = 0; i < track.data.size(); ++i) {
     targets.push_back({track.data[i],
@@ -143,7 +141,7 @@ std::vector<ChannelTarget> targets_of(const State& state, const Track& track) {
                        track.jitter[i],
                        track.slope_prior[i],
                        track.noisy[i] != 0,
-                       kTuning.band_floor_factor * floor,
+                       band_floor,
                        {}});
   }
   return targets;
@@ -153,7 +151,7 @@ void refit(State& state, const std::vector<int>& which) {
   const int frames = state.clip.result.target.frame_count;
   parallel_for(static_cast<int>(which.size()), state.clip.settings.threads, [&](int i) {
     Track& track = state.tracks[which[i]];
-    track.fit = fit_group(targets_of(state, track), frames, state.selection);
+    track.fit = fit_group(targets_of(track), frames, state.selection);
   });
 }
 

@@ -23,6 +23,10 @@ struct ClipFitState {
   std::vector<double> tolerance;
   std::vector<unsigned char> noisy;  // the tolerance is automatic, from the jitter
   std::vector<std::vector<double>> slope_prior;
+  // The automatic tolerance's floors (AutomaticTolerance) resolved for this clip's body.
+  double rotation_floor = 0.0;
+  double translation_floor = 0.0;
+  double marker_floor = 0.0;
   // The automatic tolerance's multiple of the jitter, and with a joint tolerance the world
   // distance each rotating joint of the longest chain may add (set_tolerances).
   double jitter_factor = 0.0;
@@ -41,8 +45,9 @@ struct ClipFitState {
 // asked), each channel's jitter (of the input after despiking) and despike count.
 Status prepare(const Clip& clip, ClipFitState& state);
 
-// Tolerances (clip_prepare.cpp): takes the target; gives each channel's tolerance (the user's,
-// a multiple of its jitter, or its share of the joint tolerance), noisy flag and slope prior.
+// Tolerances (clip_prepare.cpp): takes the target; gives the floors, each channel's tolerance
+// (the user's, a multiple of its jitter, or its share of the joint tolerance), noisy flag and
+// slope prior.
 void set_tolerances(ClipFitState& state);
 
 // The clip's selection options (clip_groups.cpp): windows from the frame time (Tuning), and

@@ -30,14 +30,18 @@ struct Tuning {
   // variances per channel.
   double key_penalty = 6.0;
   // The curve then follows a smoothed estimate of the motion to within this many of the
-  // estimate's standard errors, and never closer than `band_floor_factor` times the tolerance
-  // floors: finer detail of a clean capture is not worth keys. Measured on cmu_131 with
+  // estimate's standard errors, and never closer than the band floors below: finer detail of a
+  // clean capture is not worth keys. Measured on cmu_131 with
   // 0.5 deg / 0.3 units of known noise (bench/filtering.cpp): bands of 0.35, 0.5 and 0.7
   // standard errors give 0.074-0.076 units and 0.192-0.193 deg RMS against the clean clip, with
   // 7.9%, 7.2% and 6.4% keys; twice the floors keeps 15% of cmu_01_01's samples as keys (the
   // floors kept 18% while keys were still also inserted by Cp against the data).
   double estimate_band = 0.5;
-  double band_floor_factor = 2.0;
+  // (degrees, length units; twice the automatic floors they were chosen with, 0.05 and 0.01,
+  // and kept when the floors rose to what is invisible: they shape the estimate of noisy
+  // channels, not how closely clean ones are keyed).
+  double band_floor_rotation = 0.1;
+  double band_floor_translation = 0.02;
   // The band never exceeds this share of the tolerance.
   double max_band_share = 0.5;
   // With shared key times the estimate is clamped to this share of the data's tolerance.

@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "keyfit/kinematics.h"
+
 namespace keyfit::summary_json {
 namespace {
 
@@ -34,8 +36,8 @@ Json forms_json(const KeyForms& forms) {
   return names;
 }
 
-// The settings of the method that ran.
-Json settings_json(const ReduceSettings& settings) {
+// The settings of the method that ran; the translation floor as resolved for the clip's body.
+Json settings_json(const ReduceSettings& settings, const Clip& target) {
   if (settings.method == Method::paper) {
     return {{"threads", settings.threads}, {"paper", paper_settings(settings.paper)}};
   }
@@ -49,7 +51,8 @@ Json settings_json(const ReduceSettings& settings) {
           {"despike", settings.prefilter.despike},
           {"auto_tolerance_jitter", optional_number(settings.automatic.jitter_factor)},
           {"auto_rotation_floor", settings.automatic.rotation_floor},
-          {"auto_translation_floor", settings.automatic.translation_floor},
+          {"auto_translation_floor",
+           settings.automatic.translation_floor_for(body_size(target.skeleton))},
           {"marker_tolerance", optional_number(settings.bounds.marker)},
           {"max_gap", settings.gaps.max_frames ? Json(*settings.gaps.max_frames) : Json(nullptr)},
           {"threads", settings.threads},
@@ -185,7 +188,7 @@ std::string format(const Reduction& reduction, std::string_view input,
                    {"version", 1},
                    {"input", std::string(input)},
                    {"method", method_name(reduction.settings.method)},
-                   {"settings", settings_json(reduction.settings)},
+                   {"settings", settings_json(reduction.settings, reduction.target)},
                    {"frames", reduction.target.frame_count},
                    {"frame_time", reduction.target.frame_time},
                    {"channels", std::move(channels)},
