@@ -55,6 +55,7 @@ Result<Reduction> run_method(const Clip& unwrapped, const ReduceSettings& settin
     figures.marker = static_cast<int>(m);
     figures.jitter = report.jitter;
     figures.tolerance = report.tolerance;
+    figures.tolerance_origin = report.origin;
     figures.gaps = report.gaps;
     figures.bridged = report.bridged;
     figures.filled_frames = report.filled_frames;
@@ -62,6 +63,7 @@ Result<Reduction> run_method(const Clip& unwrapped, const ReduceSettings& settin
   for (std::size_t c = 0; c < fit->channels.size(); ++c) {
     reduction.channels[c].jitter = fit->channels[c].jitter;
     reduction.channels[c].tolerance = fit->channels[c].tolerance;
+    reduction.channels[c].tolerance_origin = fit->channels[c].origin;
     reduction.channels[c].despiked = fit->channels[c].despiked;
   }
   return reduction;
@@ -204,6 +206,7 @@ void measure_joints(const Clip& fitted, Reduction& reduction) {
 Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
   if (Status valid = settings.validate(); !valid) return valid.error();
   if (Status valid = validate_clip(clip); !valid) return valid.error();
+  if (Status valid = check_joint_bounds(settings, clip); !valid) return valid.error();
   if (settings.method == Method::paper && clip.markers.count() > 0) {
     return Error{"the paper's method fits a skeleton's channels; markers need the default method"};
   }

@@ -27,6 +27,23 @@ bool within(double value, double low, double high) {
   return value >= low && value <= high;
 }
 
+// Each rule's own checks, its messages naming it: joint_bounds[2] ("*Foot*"): bounds.rotation ...
+Status validate_joint_bounds(const std::vector<JointBoundsRule>& rules) {
+  for (std::size_t i = 0; i < rules.size(); ++i) {
+    const JointBoundsRule& rule = rules[i];
+    const std::string name = fmt::format("joint_bounds[{}] (\"{}\")", i, rule.pattern);
+    if (rule.pattern.empty()) return Error{fmt::format("{}: the pattern is empty", name)};
+    Status s = rule.bounds.validate();
+    if (s) s = check_optional_positive(rule.contact_tolerance, "contact_tolerance", "length units");
+    if (!s) return Error{fmt::format("{}: {}", name, s.error().message)};
+    const Bounds& b = rule.bounds;
+    if (!b.rotation && !b.translation && !b.joint && !b.marker && !rule.contact_tolerance) {
+      return Error{fmt::format("{}: sets no tolerance", name)};
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string_view method_name(Method method) {
@@ -141,6 +158,7 @@ Status validate_paper_options(const PaperOptions& options) {
 
 Status ReduceSettings::validate() const {
   if (Status s = bounds.validate(); !s) return s;
+  if (Status s = validate_joint_bounds(joint_bounds); !s) return s;
   if (Status s = automatic.validate(); !s) return s;
   if (Status s = prefilter.validate(); !s) return s;
   if (Status s = gaps.validate(); !s) return s;

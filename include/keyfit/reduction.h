@@ -13,6 +13,7 @@
 
 #include "keyfit/clip.h"
 #include "keyfit/contacts.h"
+#include "keyfit/joint_bounds.h"
 #include "keyfit/keyed_clip.h"
 #include "keyfit/metrics.h"
 #include "keyfit/quaternion_keys.h"
@@ -26,6 +27,9 @@ struct ChannelFigures {
   ChannelKind kind = ChannelKind::translation;
   double jitter = 0.0;     // estimated noise deviation of the input, in the channel's unit
   double tolerance = 0.0;  // the bound used (default method); 0 for the paper's, which has none
+  // Where `tolerance` came from: automatic, given (the settings' bounds, or the rule of
+  // settings.joint_bounds it names) or a joint tolerance's share; none for the paper's.
+  ToleranceOrigin tolerance_origin;
   int keys = 0;
   double rms = 0.0;      // root mean square error over every frame
   double max = 0.0;      // largest error at any frame
@@ -37,11 +41,12 @@ struct ChannelFigures {
 
 // One marker's curve against its data: distances in length units, at the frames it was seen.
 struct MarkerFigures {
-  int marker = 0;                  // index into the clip's markers
-  std::array<double, 3> jitter{};  // estimated noise deviation per axis
-  double tolerance = 0.0;          // the 3D distance held at every seen frame
-  int keys = 0;                    // over every span; a key holds x, y and z
-  int seen = 0;                    // frames with data
+  int marker = 0;                    // index into the clip's markers
+  std::array<double, 3> jitter{};    // estimated noise deviation per axis
+  double tolerance = 0.0;            // the 3D distance held at every seen frame
+  ToleranceOrigin tolerance_origin;  // automatic or given (by the settings or a rule)
+  int keys = 0;                      // over every span; a key holds x, y and z
+  int seen = 0;                      // frames with data
   double rms = 0.0;
   double max = 0.0;
   int max_frame = 0;      // a frame where `max` occurs

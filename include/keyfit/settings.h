@@ -6,7 +6,9 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "keyfit/contacts.h"
 #include "keyfit/fit/paper.h"
@@ -54,6 +56,20 @@ struct Bounds {
   std::optional<double> marker;
 
   Status validate() const;
+};
+
+// Per-joint bounds (as ozz-animation's per-joint optimizer settings): the bounds it sets
+// replace ReduceSettings::bounds for the joints (and markers) whose names match `pattern`
+// (name_matches: * and ?, any case), field by field. Where several rules match and set a
+// field, the last one wins. joint_bounds.h resolves them; docs/user-guide.md.
+struct JointBoundsRule {
+  std::string pattern;
+  // rotation, translation: the matched joints' channels; joint: the world-space distance of
+  // the matched joints (and end sites); marker: the matched markers.
+  Bounds bounds;
+  // The contact tolerance of the matched contact joints (ContactSettings::tolerance), in
+  // length units, > 0. Unset (default): the contacts' own.
+  std::optional<double> contact_tolerance;
 };
 
 // The automatic tolerance, used for a channel kind whose bound is unset.
@@ -114,6 +130,9 @@ struct ReduceSettings {
   Method method = Method::tolerance;  // Default: the default method.
   // The default method's settings.
   Bounds bounds;
+  // Per-joint overrides of `bounds` (and of the contact tolerance), the last matching rule
+  // winning; each must match a joint or a marker of the clip. Default: none.
+  std::vector<JointBoundsRule> joint_bounds;
   KeySharing keys = KeySharing::channel;    // Default channel.
   CurveModel curve = CurveModel::weighted;  // Default weighted.
   Prefilter prefilter;

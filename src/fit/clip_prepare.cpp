@@ -71,27 +71,51 @@ int longest_chain(const Skeleton& skeleton) {
   return longest;
 }
 
+// Per joint, the tightest world-space bound on it or below it, as the distance each rotating
+// joint of the longest chain may add; unset where no joint there is bounded.
+std::vector<ResolvedBound> chain_budgets(const ClipFitState& state) {
+  const Skeleton& skeleton = state.result.target.skeleton;
+  const double chain = std::sqrt(static_cast<double>(longest_chain(skeleton)));
+  std::vector<ResolvedBound> budget(skeleton.joints.size());
+  const auto tighten = [](ResolvedBound& into, const ResolvedBound& from) {
+    if (from.value && (!into.value || *from.value < *into.value)) into = from;
+  };
+  // Parents come before their children: from the ends up, each joint passes its own on.
+  for (int j = static_cast<int>(skeleton.joints.size()) - 1; j >= 0; --j) {
+    const ResolvedBound& own = state.joint_bound[j];
+    if (own.value) tighten(budget[j], {*own.value / chain, own.rule});
+    if (skeleton.joints[j].parent >= 0) tighten(budget[skeleton.joints[j].parent], budget[j]);
+  }
+  return budget;
+}
+
 // A joint tolerance splits into channel tolerances by each joint's reach; they are tightened
-// later (tighten_joints) wherever the measured world-space error is still too large.
+// later (tighten_joints) wherever the measured world-space error is still too large. A
+// channel whose joint has no bounded joint at or below it keeps its tolerance.
 void split_joint_tolerance(ClipFitState& state) {
   const ReduceSettings& options = state.settings;
   const Clip& target = state.result.target;
   const std::vector<double> reach = joint_reach(target.skeleton);
-  const double chain = std::sqrt(static_cast<double>(longest_chain(target.skeleton)));
-  const double budget = *options.bounds.joint / chain;
-  state.joint_budget = budget;
+  state.chain_budget = chain_budgets(state);
+  if (options.bounds.joint) {
+    state.joint_budget =
+        *options.bounds.joint / std::sqrt(static_cast<double>(longest_chain(target.skeleton)));
+  }
   for (int c = 0; c < target.channel_count(); ++c) {
     const ChannelRef ref = target.channel_ref(c);
-    double bound = budget;
+    const ResolvedBound& budget = state.chain_budget[ref.joint];
+    if (!budget.value) continue;
+    double bound = *budget.value;
     if (kind_of(ref.type) == ChannelKind::rotation) {
       // Three angles at one joint: their errors add up to at most sqrt(3) times one.
-      const double radians = budget / std::max(reach[ref.joint], 1e-9) / std::sqrt(3.0);
+      const double radians = *budget.value / std::max(reach[ref.joint], 1e-9) / std::sqrt(3.0);
       bound = radians * 180.0 / std::numbers::pi;
     }
-    const bool given = kind_of(ref.type) == ChannelKind::rotation
-                           ? options.bounds.rotation.has_value()
-                           : options.bounds.translation.has_value();
-    state.tolerance[c] = given ? std::min(state.tolerance[c], bound) : bound;
+    const bool given = state.origin[c].source == ToleranceSource::given;
+    if (given && state.tolerance[c] <= bound) continue;
+    state.tolerance[c] = bound;
+    state.noisy[c] = 0;
+    state.origin[c] = {ToleranceSource::joint, budget.rule};
   }
 }
 
@@ -100,9 +124,11 @@ void split_joint_tolerance(ClipFitState& state) {
 void set_tolerances(ClipFitState& state) {
   const ReduceSettings& options = state.settings;
   const Clip& target = state.result.target;
+  const std::vector<Joint>& joints = target.skeleton.joints;
   const int channels = target.channel_count();
   state.tolerance.resize(channels);
   state.noisy.assign(channels, 0);
+  state.origin.assign(channels, {});
   state.slope_prior.resize(channels);
   const double automatic = options.automatic.jitter_factor.value_or(
       std::sqrt(2 * std::log(std::max(target.frame_count, 2))) + kTuning.jitter_factor_margin);
@@ -111,15 +137,26 @@ void set_tolerances(ClipFitState& state) {
   for (int c = 0; c < channels; ++c) {
     const double jitter = state.result.channels[c].jitter;
     const bool rotation = target.channel_kind(c) == ChannelKind::rotation;
-    const std::optional<double>& given =
-        rotation ? options.bounds.rotation : options.bounds.translation;
+    const ResolvedBound given = bound_for(options, joints[target.channel_ref(c).joint].name,
+                                          rotation ? &Bounds::rotation : &Bounds::translation);
     const double floor =
         rotation ? options.automatic.rotation_floor : options.automatic.translation_floor;
-    state.tolerance[c] = given ? *given : std::max(floor, automatic * jitter);
-    state.noisy[c] = !given && automatic * jitter > floor;
+    state.tolerance[c] = given.value ? *given.value : std::max(floor, automatic * jitter);
+    state.noisy[c] = !given.value && automatic * jitter > floor;
+    state.origin[c] = given.value ? ToleranceOrigin{ToleranceSource::given, given.rule}
+                                  : ToleranceOrigin{ToleranceSource::automatic, -1};
     state.slope_prior[c] = filter(slope_kernel, target.channel(c));
   }
-  if (options.bounds.joint) split_joint_tolerance(state);
+  state.joint_bound.clear();
+  for (const Joint& joint : joints) {
+    state.joint_bound.push_back(bound_for(options, joint.name, &Bounds::joint));
+  }
+  state.chain_budget.assign(joints.size(), {});
+  if (std::any_of(state.joint_bound.begin(), state.joint_bound.end(),
+                  [](const ResolvedBound& b) { return b.value.has_value(); })) {
+    split_joint_tolerance(state);
+  }
+  state.first_tolerance = state.tolerance;
 }
 
 }  // namespace keyfit::fit

@@ -7,14 +7,21 @@
 namespace keyfit::fit {
 namespace {
 
-// Tightens the channels of every joint above one whose error is over `bound`; gives the groups
-// to refit.
+// Whether joint j is farther off than its bound (none: never).
+bool over_bound(const ClipFitState& state, const std::vector<JointError>& errors, std::size_t j) {
+  const std::optional<double>& bound = state.joint_bound[j].value;
+  return bound && errors[j].max > *bound;
+}
+
+// Tightens the channels of every joint above one whose error is over its bound; gives the
+// groups to refit.
 std::vector<int> tighten_above(ClipFitState& state, const std::vector<JointError>& errors,
-                               const std::vector<int>& group_of, double bound) {
+                               const std::vector<int>& group_of) {
   const Skeleton& skeleton = state.result.target.skeleton;
   std::vector<unsigned char> refit(state.groups.size(), 0);
   for (std::size_t j = 0; j < errors.size(); ++j) {
-    if (errors[j].max <= bound) continue;
+    if (!over_bound(state, errors, j)) continue;
+    const double bound = *state.joint_bound[j].value;
     const double factor = std::clamp(kTuning.joint_aim * bound / errors[j].max,
                                      kTuning.joint_min_factor, kTuning.joint_max_factor);
     for (int a = skeleton.joints[j].parent; a >= 0; a = skeleton.joints[a].parent) {
@@ -36,8 +43,10 @@ std::vector<int> tighten_above(ClipFitState& state, const std::vector<JointError
 }  // namespace
 
 void tighten_joints(ClipFitState& state) {
-  const std::optional<double>& bound = state.settings.bounds.joint;
-  if (!bound) return;
+  if (std::none_of(state.joint_bound.begin(), state.joint_bound.end(),
+                   [](const ResolvedBound& b) { return b.value.has_value(); })) {
+    return;
+  }
   ToleranceFit& result = state.result;
   std::vector<int> group_of(result.target.channel_count());
   for (std::size_t g = 0; g < state.groups.size(); ++g) {
@@ -50,8 +59,10 @@ void tighten_joints(ClipFitState& state) {
     for (const JointError& error : errors) {
       result.max_joint_error = std::max(result.max_joint_error, error.max);
     }
-    if (result.max_joint_error <= *bound) break;
-    refit_groups(state, tighten_above(state, errors, group_of, *bound));
+    bool over = false;
+    for (std::size_t j = 0; j < errors.size(); ++j) over = over || over_bound(state, errors, j);
+    if (!over) break;
+    refit_groups(state, tighten_above(state, errors, group_of));
   }
 }
 

@@ -63,25 +63,29 @@ struct Marker {
   std::array<double, 3> tolerance{};
   std::array<unsigned char, 3> noisy{};
   double bound = 0.0;
+  ToleranceOrigin origin;
 };
 
 Marker marker_of(const ClipFitState& state, int m, const std::vector<Run>& runs) {
   const Clip& target = state.result.target;
   const ReduceSettings& settings = state.settings;
   const double floor = settings.automatic.translation_floor;
+  const ResolvedBound given = bound_for(settings, target.markers.names[m], &Bounds::marker);
   Marker marker;
+  marker.origin = given.value ? ToleranceOrigin{ToleranceSource::given, given.rule}
+                              : ToleranceOrigin{ToleranceSource::automatic, -1};
   double squares = 0;
   for (int axis = 0; axis < 3; ++axis) {
     marker.data[axis] = target.marker_channel(m, axis);
     marker.jitter[axis] = axis_jitter(marker.data[axis], runs);
     const double noise_bound = state.jitter_factor * marker.jitter[axis];
-    marker.tolerance[axis] = settings.bounds.marker ? kTuning.marker_start * *settings.bounds.marker
-                                                    : std::max(floor, noise_bound);
-    marker.noisy[axis] = !settings.bounds.marker && noise_bound > floor;
+    marker.tolerance[axis] =
+        given.value ? kTuning.marker_start * *given.value : std::max(floor, noise_bound);
+    marker.noisy[axis] = !given.value && noise_bound > floor;
     squares += marker.tolerance[axis] * marker.tolerance[axis];
   }
   // The automatic bound is what the axes' tolerances guarantee together.
-  marker.bound = settings.bounds.marker.value_or(std::sqrt(squares));
+  marker.bound = given.value.value_or(std::sqrt(squares));
   return marker;
 }
 
@@ -254,6 +258,7 @@ MarkerFit fit_markers(const ClipFitState& state) {
     const Marker marker = marker_of(state, m, runs);
     MarkerToleranceReport& report = fit.markers[m];
     report.tolerance = marker.bound;
+    report.origin = marker.origin;
     report.jitter = marker.jitter;
     report.gaps = std::max(0, static_cast<int>(runs.size()) - 1);
     MarkerKeys& keys = fit.keys[m];

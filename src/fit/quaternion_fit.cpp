@@ -60,14 +60,15 @@ void add_priors(Track& track) {
   }
 }
 
-// The rotation's angle bound from the user's bounds (radians); unset when automatic.
-std::optional<double> rotation_bound(const ClipFitState& state, double reach) {
-  const Bounds& bounds = state.settings.bounds;
+// The rotation's angle bound of joint j from the user's bounds (radians); unset when automatic.
+std::optional<double> rotation_bound(const ClipFitState& state, int j, double reach) {
+  const ResolvedBound given =
+      bound_for(state.settings, state.result.target.skeleton.joints[j].name, &Bounds::rotation);
   std::optional<double> bound;
-  if (bounds.rotation) bound = *bounds.rotation * kRadiansPerDegree;
-  if (bounds.joint) {
+  if (given.value) bound = *given.value * kRadiansPerDegree;
+  if (const std::optional<double>& budget = state.chain_budget[j].value) {
     // As split_joint_tolerance: the chain's share of the bound, over the joint's reach.
-    const double split = state.joint_budget / std::max(reach, 1e-9);
+    const double split = *budget / std::max(reach, 1e-9);
     bound = bound ? std::min(*bound, split) : split;
   }
   return bound;
@@ -86,7 +87,7 @@ Track rotation_track_of(const ClipFitState& state, int j, double reach) {
   const AutomaticTolerance& automatic = state.settings.automatic;
   // A turn of a radians moves the components by about a / 2.
   const double floor = automatic.rotation_floor * kRadiansPerDegree / 2;
-  const std::optional<double> given = rotation_bound(state, reach);
+  const std::optional<double> given = rotation_bound(state, j, reach);
   double squares = 0;
   for (int i = 0; i < 4; ++i) {
     const double jitter = estimate_jitter(track.data[i]);

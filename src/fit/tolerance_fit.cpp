@@ -51,8 +51,16 @@ void no_euler_keys(ClipFitState& state) {
 }
 
 void report_tolerances(ClipFitState& state) {
+  const Clip& target = state.result.target;
   for (std::size_t c = 0; c < state.result.channels.size(); ++c) {
-    state.result.channels[c].tolerance = state.tolerance[c];
+    ToleranceChannelReport& report = state.result.channels[c];
+    report.tolerance = state.tolerance[c];
+    report.origin = state.origin[c];
+    // Joint tightening lowered it: the joint bound on the chain below holds it now.
+    if (state.tolerance[c] < state.first_tolerance[c]) {
+      const int joint = target.channel_ref(static_cast<int>(c)).joint;
+      report.origin = {ToleranceSource::joint, state.chain_budget[joint].rule};
+    }
   }
 }
 

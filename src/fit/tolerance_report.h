@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "keyfit/clip.h"
+#include "keyfit/joint_bounds.h"
 #include "keyfit/keyed_clip.h"
 #include "keyfit/quaternion_keys.h"
 
@@ -14,6 +15,7 @@ namespace keyfit {
 
 struct ToleranceChannelReport {
   double tolerance = 0.0;  // the bound used, in the channel's unit
+  ToleranceOrigin origin;  // where it came from
   double jitter = 0.0;     // estimated noise deviation of the input
   int despiked = 0;        // samples replaced as spikes
 };
@@ -30,6 +32,7 @@ struct QuaternionReport {
 // Per marker: the bound held and what its gaps were.
 struct MarkerToleranceReport {
   double tolerance = 0.0;          // the 3D distance held at every seen frame
+  ToleranceOrigin origin;          // where it came from
   std::array<double, 3> jitter{};  // estimated noise deviation per axis
   int gaps = 0;                    // gaps between seen frames
   int bridged = 0;                 // of them, filled by the curve

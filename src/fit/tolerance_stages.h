@@ -10,6 +10,7 @@
 #include "fit/channel_target.h"
 #include "fit/key_track.h"
 #include "fit/tolerance_report.h"
+#include "keyfit/joint_bounds.h"
 #include "keyfit/settings.h"
 
 namespace keyfit::fit {
@@ -22,11 +23,19 @@ struct ClipFitState {
   // Per channel (of result.target).
   std::vector<double> tolerance;
   std::vector<unsigned char> noisy;  // the tolerance is automatic, from the jitter
+  // Where each tolerance came from, and its value then, before joint tightening lowered it.
+  std::vector<ToleranceOrigin> origin;
+  std::vector<double> first_tolerance;
   std::vector<std::vector<double>> slope_prior;
   // The automatic tolerance's multiple of the jitter, and with a joint tolerance the world
   // distance each rotating joint of the longest chain may add (set_tolerances).
   double jitter_factor = 0.0;
   double joint_budget = 0.0;
+  // Per skeleton joint: its world-space bound (Bounds::joint, the settings' or a rule's), and
+  // the chain share of the tightest bound on it or below it (0: none there), which its
+  // channels' tolerances come from.
+  std::vector<ResolvedBound> joint_bound;
+  std::vector<ResolvedBound> chain_budget;
   // The groups of channels that share key times, their options and their tracks.
   std::vector<std::vector<int>> groups;
   SelectionOptions selection;

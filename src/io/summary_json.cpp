@@ -34,6 +34,29 @@ Json forms_json(const KeyForms& forms) {
   return names;
 }
 
+// The per-joint rules as given: unset bounds are left out.
+Json joint_bounds_json(const std::vector<JointBoundsRule>& rules) {
+  Json json = Json::array();
+  for (const JointBoundsRule& rule : rules) {
+    Json entry = {{"pattern", rule.pattern}};
+    for (const auto& [key, value] :
+         {std::pair{"rotation", rule.bounds.rotation},
+          std::pair{"translation", rule.bounds.translation}, std::pair{"joint", rule.bounds.joint},
+          std::pair{"marker", rule.bounds.marker}, std::pair{"contact", rule.contact_tolerance}}) {
+      if (value) entry[key] = *value;
+    }
+    json.push_back(std::move(entry));
+  }
+  return json;
+}
+
+// Where a tolerance came from, and the pattern of the rule that set it (null: none).
+void add_origin(Json& json, const ReduceSettings& settings, const ToleranceOrigin& origin) {
+  json["tolerance_source"] = tolerance_source_name(origin.source);
+  json["tolerance_rule"] =
+      origin.rule >= 0 ? Json(settings.joint_bounds[origin.rule].pattern) : Json(nullptr);
+}
+
 // The settings of the method that ran.
 Json settings_json(const ReduceSettings& settings) {
   if (settings.method == Method::paper) {
@@ -53,7 +76,8 @@ Json settings_json(const ReduceSettings& settings) {
           {"marker_tolerance", optional_number(settings.bounds.marker)},
           {"max_gap", settings.gaps.max_frames ? Json(*settings.gaps.max_frames) : Json(nullptr)},
           {"threads", settings.threads},
-          {"forms", forms_json(settings.forms)}};
+          {"forms", forms_json(settings.forms)},
+          {"joint_bounds", joint_bounds_json(settings.joint_bounds)}};
 }
 
 Json channel_json(const Reduction& reduction, const ChannelFigures& channel) {
@@ -67,6 +91,7 @@ Json channel_json(const Reduction& reduction, const ChannelFigures& channel) {
                {"rms", channel.rms},
                {"max", channel.max},
                {"max_frame", channel.max_frame}};
+  if (!paper) add_origin(json, reduction.settings, channel.tolerance_origin);
   if (paper) {
     json["initial_keys"] = channel.initial_keys;
     json["iterations"] = channel.iterations;
@@ -144,17 +169,19 @@ Json quaternion_json(const Skeleton& skeleton, const QuaternionReduction& q) {
 Json markers_json(const Reduction& reduction) {
   Json markers = Json::array();
   for (const MarkerFigures& marker : reduction.markers) {
-    markers.push_back({{"marker", reduction.target.markers.names[marker.marker]},
-                       {"jitter", marker.jitter},
-                       {"tolerance", marker.tolerance},
-                       {"keys", marker.keys},
-                       {"seen", marker.seen},
-                       {"rms", marker.rms},
-                       {"max", marker.max},
-                       {"max_frame", marker.max_frame},
-                       {"gaps", marker.gaps},
-                       {"bridged", marker.bridged},
-                       {"filled_frames", marker.filled_frames}});
+    Json entry = {{"marker", reduction.target.markers.names[marker.marker]},
+                  {"jitter", marker.jitter},
+                  {"tolerance", marker.tolerance},
+                  {"keys", marker.keys},
+                  {"seen", marker.seen},
+                  {"rms", marker.rms},
+                  {"max", marker.max},
+                  {"max_frame", marker.max_frame},
+                  {"gaps", marker.gaps},
+                  {"bridged", marker.bridged},
+                  {"filled_frames", marker.filled_frames}};
+    add_origin(entry, reduction.settings, marker.tolerance_origin);
+    markers.push_back(std::move(entry));
   }
   return {{"max_gap", reduction.settings.gaps.max_frames_at(reduction.target.frame_time)},
           {"markers", std::move(markers)},

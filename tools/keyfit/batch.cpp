@@ -333,7 +333,7 @@ Result<OptionValues> worker_options(const BatchRequest& request, int jobs) {
     if (!read) return read.error();
     options = std::move(*read);
   }
-  for (const auto& [name, values] : request.options) options[name] = values;
+  for (const auto& [name, values] : request.options) set_option(options, name, values);
   if (!options.contains("threads")) {
     options["threads"] = {std::to_string(std::max(1, cores() / jobs))};
   }

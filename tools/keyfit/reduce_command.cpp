@@ -1,6 +1,7 @@
 // keyfit reduce IN -o OUT [-o OUT ...] [--method default|paper]: fit key frames to every
 // channel. With several inputs, a folder, or -o OUTDIR/, a batch (batch.h).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -16,6 +17,7 @@
 #include "keyfit/io/summary_json.h"
 #include "keyfit/reduce.h"
 #include "progress.h"
+#include "tolerance_rules.h"
 
 namespace keyfit::cli {
 namespace {
@@ -28,6 +30,7 @@ struct ReduceOptions {
   std::string report;   // --report FILE.html; empty when not asked
   std::string method = "default";
   ReduceSettings settings;
+  std::vector<std::string> tolerance_rules;  // --tolerance-for, in order
   std::string keys = "channel";
   std::string curve = "weighted";
   std::string length_unit = "auto";
@@ -80,20 +83,40 @@ ReduceSettings settings_of(const ReduceOptions& options) {
   settings.keys = key_sharing_named(options.keys).value_or(KeySharing::channel);
   settings.curve = curve_model_named(options.curve).value_or(CurveModel::weighted);
   settings.paper.fast = !options.direct_evaluation;
+  for (const std::string& word : options.tolerance_rules) {
+    // The option's check has parsed each word already.
+    if (Result<JointBoundsRule> rule = parse_tolerance_rule(word)) {
+      settings.joint_bounds.push_back(std::move(*rule));
+    }
+  }
   return settings;
 }
 
 // The method's own columns of the channel table.
 std::vector<std::string> method_columns(const Reduction& reduction) {
   if (reduction.settings.method == Method::paper) return {"initial", "iter"};
+  if (!reduction.settings.joint_bounds.empty()) return {"jitter", "tolerance", "source"};
   return {"jitter", "tolerance"};
+}
+
+// Where a tolerance came from, in a word: auto, given, joint, or the rule's pattern.
+std::string source_cell(const ReduceSettings& settings, const ToleranceOrigin& origin) {
+  if (origin.rule >= 0) return settings.joint_bounds[origin.rule].pattern;
+  return origin.source == ToleranceSource::automatic
+             ? "auto"
+             : std::string(tolerance_source_name(origin.source));
 }
 
 std::vector<std::string> method_cells(const Reduction& reduction, const ChannelFigures& channel) {
   if (reduction.settings.method == Method::paper) {
     return {fmt::format("{}", channel.initial_keys), fmt::format("{}", channel.iterations)};
   }
-  return {fmt::format("{:.4g}", channel.jitter), fmt::format("{:.4g}", channel.tolerance)};
+  std::vector<std::string> cells = {fmt::format("{:.4g}", channel.jitter),
+                                    fmt::format("{:.4g}", channel.tolerance)};
+  if (!reduction.settings.joint_bounds.empty()) {
+    cells.push_back(source_cell(reduction.settings, channel.tolerance_origin));
+  }
+  return cells;
 }
 
 void print_channel_table(const Reduction& reduction) {
@@ -166,6 +189,72 @@ void print_marker_summary(const Reduction& reduction) {
              filled, reduction.settings.gaps.max_frames_at(reduction.target.frame_time));
 }
 
+// What rule `i` set, as "rotation 0.25 deg on 6 channels, joint 0.5 units on 1 joint (12
+// channels share it)"; empty when it set nothing that applies.
+std::string rule_use(const Reduction& reduction, int i) {
+  const JointBoundsRule& rule = reduction.settings.joint_bounds[i];
+  const auto count = [](int n, std::string_view what) {
+    return fmt::format("{} {}{}", n, what, n == 1 ? "" : "s");
+  };
+  int rotations = 0;
+  int translations = 0;
+  int shares = 0;
+  for (const ChannelFigures& channel : reduction.channels) {
+    if (channel.tolerance_origin.rule != i) continue;
+    if (channel.tolerance_origin.source == ToleranceSource::joint) {
+      ++shares;
+    } else {
+      ++(channel.kind == ChannelKind::rotation ? rotations : translations);
+    }
+  }
+  int joints = 0;
+  int contacts = 0;
+  double worst = 0;  // the largest world error of its joints
+  const std::vector<Joint>& skeleton = reduction.target.skeleton.joints;
+  for (std::size_t j = 0; j < skeleton.size(); ++j) {
+    if (bound_for(reduction.settings, skeleton[j].name, &Bounds::joint).rule == i) {
+      ++joints;
+      if (j < reduction.joints.size()) worst = std::max(worst, reduction.joints[j].max);
+    }
+    contacts += contact_bound_for(reduction.settings, skeleton[j].name).rule == i;
+  }
+  int markers = 0;
+  for (const MarkerFigures& marker : reduction.markers)
+    markers += marker.tolerance_origin.rule == i;
+  std::vector<std::string> parts;
+  if (rotations > 0) {
+    parts.push_back(
+        fmt::format("rotation {:g} deg on {}", *rule.bounds.rotation, count(rotations, "channel")));
+  }
+  if (translations > 0) {
+    parts.push_back(fmt::format("translation {:g} units on {}", *rule.bounds.translation,
+                                count(translations, "channel")));
+  }
+  if (joints > 0) {
+    parts.push_back(fmt::format("joint {:g} units on {} (max {:.5g}; {} share it)",
+                                *rule.bounds.joint, count(joints, "joint"), worst,
+                                count(shares, "channel")));
+  }
+  if (markers > 0) {
+    parts.push_back(
+        fmt::format("marker {:g} units on {}", *rule.bounds.marker, count(markers, "marker")));
+  }
+  if (contacts > 0) {
+    parts.push_back(fmt::format("contact {:g} units on joints matching it ({})",
+                                *rule.contact_tolerance, count(contacts, "joint")));
+  }
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+// One line per --tolerance-for rule: what it set, on how many channels, joints or markers.
+void print_rules(const Reduction& reduction) {
+  for (std::size_t i = 0; i < reduction.settings.joint_bounds.size(); ++i) {
+    const std::string use = rule_use(reduction, static_cast<int>(i));
+    fmt::print("tolerance for {}: {}\n", reduction.settings.joint_bounds[i].pattern,
+               use.empty() ? "overridden by later rules" : use);
+  }
+}
+
 // The printed view of the reduction's figures.
 void print_summary(const Reduction& reduction, bool quiet) {
   if (reduction.target.channel_count() == 0) {
@@ -204,6 +293,7 @@ void print_summary(const Reduction& reduction, bool quiet) {
                reduction.mean_iterations, reduction.max_iterations);
   } else {
     if (settings.prefilter.despike) fmt::print("despiked:      {} samples\n", reduction.despiked);
+    print_rules(reduction);
     if (settings.bounds.joint) {
       fmt::print("joint error:   max {:.5g} units (tolerance {:g})\n", reduction.max_joint_error,
                  *settings.bounds.joint);
@@ -491,6 +581,20 @@ Command add_reduce_command(CLI::App& app) {
                    "frame it was seen, in length units [automatic: from each axis's jitter, as "
                    "for translations]")
       ->check(positive);
+  fitting
+      ->add_option("--tolerance-for", options->tolerance_rules,
+                   "Tolerances of the joints (and markers) whose names match PATTERN (* and ?, "
+                   "any case) instead of the options above: KEY=VALUE pairs of rotation (deg), "
+                   "translation, joint, marker or contact (length units), e.g. "
+                   "'*Foot*:rotation=0.25,joint=0.5'; repeatable, the last matching rule winning")
+      ->type_name("PATTERN:KEY=VALUE,...")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            Result<JointBoundsRule> rule = parse_tolerance_rule(text);
+            return rule ? std::string() : rule.error().message;
+          },
+          ""));
   fitting
       ->add_option("--max-gap", settings.gaps.max_frames,
                    "Bridge marker gaps of at most this many frames with the fitted curve "

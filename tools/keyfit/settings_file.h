@@ -4,13 +4,19 @@
 //   {"rotation-tolerance": 0.5, "method": "paper", "despike": true}
 //
 // A flag takes true or false; every other value is a number or a string. A relative
-// "skeleton" path is relative to the settings file's folder. docs/batch.md.
+// "skeleton" path is relative to the settings file's folder. Per-joint tolerances
+// (--tolerance-for) take a word or a list of words, or an object of patterns:
+//
+//   {"joints": {"*Foot*": {"rotation": 0.25}, "Hips": {"translation": 0.2}}}
+//
+// and add to the rules already given rather than replacing them. docs/batch.md.
 #pragma once
 
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "keyfit/result.h"
@@ -34,7 +40,14 @@ Result<OptionValues> apply_settings_file(const std::filesystem::path& path,
 // walk.keyfit-settings.json), else "keyfit-settings.json" in its folder.
 std::optional<std::filesystem::path> settings_file_beside(const std::filesystem::path& input);
 
-// The command-line words of `values`: {"--name", "value", ..., "--flag"}.
+// The option that adds its values to those given before instead of replacing them.
+inline constexpr std::string_view kToleranceRules = "tolerance-for";
+
+// Sets option `name` in `options` to `values`, or for kToleranceRules adds them after those
+// already there (the later rules win).
+void set_option(OptionValues& options, const std::string& name, std::vector<std::string> values);
+
+// The command-line words of `values`: {"--name", "value", "--name", "value", ..., "--flag"}.
 std::vector<std::string> option_words(const OptionValues& values);
 
 }  // namespace keyfit::cli
