@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -216,6 +217,39 @@ TEST(JointBounds, APatternMustMatchAJointOrAMarker) {
             "clip");
   clip.markers.names = {"TAIL1"};  // a marker's name is enough
   EXPECT_TRUE(check_joint_bounds(settings, clip).ok());
+}
+
+// Two markers on a smooth path, 2 s at 120 fps, all seen.
+Clip two_markers() {
+  Clip clip;
+  clip.frame_time = 1.0 / 120;
+  clip.frame_count = 240;
+  clip.markers.names = {"LASI", "RASI"};
+  for (int m = 0; m < 2; ++m) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int f = 0; f < clip.frame_count; ++f) {
+        const double t = f * clip.frame_time;
+        clip.markers.samples.push_back(10 * std::sin(2.0 * t + axis + m) + 3 * t * t);
+      }
+    }
+  }
+  clip.markers.valid.assign(2 * clip.frame_count, 1);
+  return clip;
+}
+
+TEST(JointBounds, AMarkerRuleSetsTheMatchedMarkersTolerance) {
+  const Clip clip = two_markers();
+  ASSERT_TRUE(validate_clip(clip).ok());
+  ReduceSettings settings;
+  settings.joint_bounds.push_back(rule("l*"));
+  settings.joint_bounds.back().bounds.marker = 0.05;
+  const Reduction fit = reduced(clip, settings);
+  ASSERT_EQ(fit.markers.size(), 2u);
+  EXPECT_EQ(fit.markers[0].tolerance, 0.05);
+  EXPECT_EQ(fit.markers[0].tolerance_origin, (ToleranceOrigin{ToleranceSource::given, 0}));
+  EXPECT_LE(fit.markers[0].max, 0.05 * (1 + 1e-9));
+  EXPECT_EQ(fit.markers[1].tolerance_origin, (ToleranceOrigin{ToleranceSource::automatic, -1}));
+  EXPECT_NE(fit.markers[1].tolerance, 0.05);
 }
 
 // A real capture: the feet and toes at a quarter of the rest's rotation tolerance.
