@@ -99,12 +99,15 @@ std::vector<std::string> method_columns(const Reduction& reduction) {
   return {"jitter", "tolerance"};
 }
 
-// Where a tolerance came from, in a word: auto, given, joint, or the rule's pattern.
+// Where a tolerance came from, in a word: auto, given, joint, the pattern of the rule that gave
+// it, or "joint PATTERN" for a share of a rule's joint bound.
 std::string source_cell(const ReduceSettings& settings, const ToleranceOrigin& origin) {
-  if (origin.rule >= 0) return settings.joint_bounds[origin.rule].pattern;
-  return origin.source == ToleranceSource::automatic
-             ? "auto"
-             : std::string(tolerance_source_name(origin.source));
+  if (origin.rule >= 0) {
+    const std::string& pattern = settings.joint_bounds[origin.rule].pattern;
+    return origin.source == ToleranceSource::joint ? "joint " + pattern : pattern;
+  }
+  if (origin.source == ToleranceSource::automatic) return "auto";
+  return std::string(tolerance_source_name(origin.source));
 }
 
 std::vector<std::string> method_cells(const Reduction& reduction, const ChannelFigures& channel) {
@@ -122,16 +125,21 @@ std::vector<std::string> method_cells(const Reduction& reduction, const ChannelF
 void print_channel_table(const Reduction& reduction) {
   const Clip& clip = reduction.target;
   std::size_t width = 7;
+  const std::vector<std::string> columns = method_columns(reduction);
+  std::vector<std::size_t> widths(columns.size(), 9);  // a rule's pattern may be wider
   for (int c = 0; c < clip.channel_count(); ++c) {
     width = std::max(width, clip.channel_label(c).size());
+    const std::vector<std::string> cells = method_cells(reduction, reduction.channels[c]);
+    for (std::size_t i = 0; i < cells.size(); ++i) widths[i] = std::max(widths[i], cells[i].size());
   }
   fmt::print("{:<{}}", "channel", width);
-  for (const std::string& column : method_columns(reduction)) fmt::print("  {:>9}", column);
+  for (std::size_t i = 0; i < columns.size(); ++i) fmt::print("  {:>{}}", columns[i], widths[i]);
   fmt::print("  {:>5}  {:>11}  {:>11}\n", "keys", "rms", "max");
   for (int c = 0; c < clip.channel_count(); ++c) {
     const ChannelFigures& channel = reduction.channels[c];
     fmt::print("{:<{}}", clip.channel_label(c), width);
-    for (const std::string& cell : method_cells(reduction, channel)) fmt::print("  {:>9}", cell);
+    const std::vector<std::string> cells = method_cells(reduction, channel);
+    for (std::size_t i = 0; i < cells.size(); ++i) fmt::print("  {:>{}}", cells[i], widths[i]);
     fmt::print("  {:>5}  {:>11.5g}  {:>11.5g}\n", channel.keys, channel.rms, channel.max);
   }
   fmt::print("\n");
@@ -240,8 +248,8 @@ std::string rule_use(const Reduction& reduction, int i) {
         fmt::format("marker {:g} units on {}", *rule.bounds.marker, count(markers, "marker")));
   }
   if (contacts > 0) {
-    parts.push_back(fmt::format("contact {:g} units on joints matching it ({})",
-                                *rule.contact_tolerance, count(contacts, "joint")));
+    parts.push_back(
+        fmt::format("contact {:g} units on {}", *rule.contact_tolerance, count(contacts, "joint")));
   }
   return fmt::format("{}", fmt::join(parts, ", "));
 }
