@@ -104,6 +104,31 @@ TEST(ToleranceForCli, AJointRuleIsHeldAndReported) {
             std::string::npos);
 }
 
+TEST(ToleranceForCli, QuaternionKeysHoldTheRuleToo) {
+  const fs::path dir = scratch_dir();
+  const fs::path input = sample(dir / "walk.bvh");
+  const fs::path summary = dir / "walk.summary.json";
+  const RunResult run =
+      run_keyfit({"reduce", input.string(), "-o", (dir / "walk.glb").string(), "--summary",
+                  summary.string(), "-q", "--tolerance-for", "*Foot*:rotation=0.25"});
+  SCOPED_TRACE(describe(run));
+  ASSERT_EQ(run.exit_code, 0);
+  const json s = json::parse(read_file(summary));
+  int feet = 0;
+  for (const json& track : s.at("quaternion").at("tracks")) {
+    const std::string joint = track.at("joint");
+    if (track.at("kind") != "rotation") continue;
+    if (joint == "LeftFoot" || joint == "RightFoot") {
+      ++feet;
+      EXPECT_EQ(track.at("tolerance"), 0.25) << joint;
+      EXPECT_LE(track.at("max").get<double>(), 0.25 + 1e-9) << joint;
+    } else {
+      EXPECT_GT(track.at("tolerance").get<double>(), 0.25) << joint;  // automatic: looser
+    }
+  }
+  EXPECT_EQ(feet, 2);
+}
+
 TEST(ToleranceForCli, BadWordsAreUsageErrorsNamingThem) {
   const fs::path dir = scratch_dir();
   const fs::path input = sample(dir / "walk.bvh");
