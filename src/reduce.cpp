@@ -7,6 +7,7 @@
 #include "fit/tolerance_fit.h"
 #include "keyfit/metrics.h"
 #include "keyfit/rotation.h"
+#include "reduce_contacts.h"
 
 namespace keyfit {
 namespace {
@@ -209,9 +210,15 @@ Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
   }
   Clip unwrapped = clip;
   unwrap_rotations(unwrapped);
+  // Contacts come from the data as given (unwrapping moves no joint): the fit's target is made
+  // inside the method, and its filtering moves joints by far less than the thresholds.
+  Result<std::optional<ContactPlan>> contacts = plan_contacts(unwrapped, settings.contacts);
+  if (!contacts) return contacts.error();
+  ReduceSettings fitting = settings;
+  if (*contacts && settings.contacts.keep) fitting.contacts.spans = (*contacts)->spans;
 
   const auto start = std::chrono::steady_clock::now();
-  Result<Reduction> reduction = run_method(unwrapped, settings);
+  Result<Reduction> reduction = run_method(unwrapped, fitting);
   if (!reduction) return reduction;
   reduction->seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -228,6 +235,9 @@ Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
   if (reduction->quaternion) {
     reduction->quaternion->keys.length_unit = clip.length_unit;
     measure_quaternions(reduction->target, *reduction->quaternion);
+  }
+  if (*contacts) {
+    reduction->contacts = measure_contacts(reduction->target, fitted, **contacts, settings);
   }
   return reduction;
 }

@@ -7,6 +7,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -501,6 +502,25 @@ class Walker {
     }
   }
 
+  // How far the ankle ([0]) and the toe joint ([1]) of one foot are at time t from where the
+  // foot's current or next print holds them while the foot is flat: 0 exactly while the
+  // generator plants them.
+  std::array<double, 2> off_print(double t, int side) const {
+    const double p = timeline_.gait_phase(t) + (side == 0 ? 0.0 : 0.5);
+    const FootPose pose = foot_pose(timeline_, path_, side, p, timeline_.speed(t));
+    const Eigen::Vector3d toe = pose.ankle + pose.rotation * kToeJoint;
+    std::array<double, 2> off = {std::numeric_limits<double>::infinity(),
+                                 std::numeric_limits<double>::infinity()};
+    for (const double k : {std::floor(p), std::floor(p) + 1}) {
+      const Footprint print = footprint(timeline_, path_, side, k);
+      const Eigen::Matrix3d heading = axis_angle(1, print.yaw);
+      const Eigen::Vector3d ankle = print.ground + heading * Eigen::Vector3d(0, kAnkleHeight, 0);
+      off[0] = std::min(off[0], (pose.ankle - ankle).norm());
+      off[1] = std::min(off[1], (toe - (ankle + heading * kToeJoint)).norm());
+    }
+    return off;
+  }
+
  private:
   const Rig& rig_;
   Timeline timeline_;
@@ -577,6 +597,37 @@ Clip make_sample_clip(const SampleOptions& requested) {
 
   add_jitter(clip, options.jitter_degrees, options.jitter_units, options.seed);
   return clip;
+}
+
+std::vector<ContactSpan> sample_contacts(const SampleOptions& options, double within) {
+  assert(validate_sample_options(options).ok());
+  const Rig rig = make_rig();
+  const double frame_time = 1.0 / options.frames_per_second;
+  const auto frames = static_cast<int>(std::clamp(
+      std::llround(options.duration_seconds * options.frames_per_second), 1LL, kMaxFrames));
+  const Walker walker(rig, frames * frame_time);
+  std::vector<ContactSpan> spans;
+  for (int side = 0; side < 2; ++side) {
+    const Limbs& limb = rig.sides[static_cast<std::size_t>(side)];
+    const std::array<int, 2> joints = {limb.foot, limb.toe};
+    std::array<int, 2> first = {-1, -1};
+    for (int f = 0; f <= frames; ++f) {
+      const std::array<double, 2> off =
+          f < frames ? walker.off_print(f * frame_time, side) : std::array<double, 2>{1e300, 1e300};
+      for (std::size_t i = 0; i < 2; ++i) {
+        const bool planted = off[i] <= within;
+        if (planted && first[i] < 0) first[i] = f;
+        if (!planted && first[i] >= 0) {
+          spans.push_back({joints[i], first[i], f - 1});
+          first[i] = -1;
+        }
+      }
+    }
+  }
+  std::sort(spans.begin(), spans.end(), [](const ContactSpan& a, const ContactSpan& b) {
+    return a.joint != b.joint ? a.joint < b.joint : a.first < b.first;
+  });
+  return spans;
 }
 
 }  // namespace keyfit

@@ -112,9 +112,19 @@ KeyedClip two_key_clip() {
   return keyed;
 }
 
+TEST(FormatRegistry, ADoubleExtensionWinsOverTheLastOne) {
+  const FormatRegistry& registry = builtin_formats();
+  ASSERT_NE(registry.find("walk.contacts.json"), nullptr);
+  EXPECT_EQ(registry.find("walk.CONTACTS.json")->name, "keyfit contacts");
+  EXPECT_EQ(registry.find("walk.json")->name, "keyfit keys");
+  EXPECT_EQ(registry.find("walk.v2.json")->name, "keyfit keys");
+  EXPECT_EQ(registry.reduction_writer("walk.contacts.json")->name, "keyfit contacts");
+  EXPECT_EQ(registry.clip_reader("walk.contacts.json"), nullptr);
+}
+
 TEST(FormatRegistry, BuiltinDescriptors) {
   const auto& formats = builtin_formats().formats();
-  ASSERT_EQ(formats.size(), 8u);
+  ASSERT_EQ(formats.size(), 9u);
   const FormatDescriptor& bvh = formats[0];
   EXPECT_EQ(bvh.name, "BVH");
   EXPECT_EQ(bvh.extensions, (std::vector<std::string>{".bvh"}));
@@ -212,7 +222,8 @@ TEST(FormatRegistry, BuiltinMessages) {
   EXPECT_EQ(registry.keys_writer_extensions(), ".json or .anim");
   EXPECT_EQ(registry.quaternion_keys_writer_extensions(), ".gltf or .glb");
   EXPECT_EQ(registry.reduction_writer_extensions(),
-            ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv or .c3d");
+            ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv, .c3d or "
+            ".contacts.json (contacts)");
   EXPECT_EQ(read_clip("walk.txt").error().message,
             "walk.txt: unknown input format '.txt'; expected a .bvh, .json, .gltf, .glb, .c3d or "
             ".amc file");
@@ -231,7 +242,7 @@ TEST(FormatRegistry, BuiltinMessages) {
   EXPECT_EQ(
       reduction_output_format("x.txt").error().message,
       "unknown output format '.txt' for x.txt; expected .json (keys), .anim (keys), .gltf (keys), "
-      ".glb (keys), .bvh, .csv or .c3d");
+      ".glb (keys), .bvh, .csv, .c3d or .contacts.json (contacts)");
   // Options a format does not take are refused before its file is opened.
   ReadOptions rate;
   rate.fps = 30;
@@ -259,7 +270,7 @@ TEST(FormatRegistry, RefusesATakenExtensionOrName) {
   clash = fake_format();
   clash.name = "BVH";
   EXPECT_EQ(registry.add(clash).error().message, "format name 'BVH' is registered already");
-  EXPECT_EQ(registry.formats().size(), 8u);  // nothing added by a refusal
+  EXPECT_EQ(registry.formats().size(), 9u);  // nothing added by a refusal
   EXPECT_EQ(register_builtin_formats(registry).error().message,
             "format name 'BVH' is registered already");
 }
@@ -314,8 +325,8 @@ TEST(FormatRegistry, FakeFormatReadsAndWritesThroughTheRegistry) {
   const FormatRegistry registry = registry_with_fake();
   EXPECT_EQ(registry.clip_reader_extensions(), ".bvh, .json, .gltf, .glb, .c3d, .amc or .fake");
   EXPECT_EQ(registry.reduction_writer_extensions(),
-            ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .fake (keys), .bvh, .csv or "
-            ".c3d");
+            ".json (keys), .anim (keys), .gltf (keys), .glb (keys), .fake (keys), .bvh, .csv, "
+            ".c3d or .contacts.json (contacts)");
   const fs::path dir = testing::scratch_dir();
   const Clip clip = ramp_clip();
   ASSERT_TRUE(write_clip(clip, dir / "ramp.FAKE", registry).ok());
@@ -423,7 +434,7 @@ TEST(FormatRegistry, FakeFormatTakesAReduction) {
   EXPECT_EQ(reduction_output_format(dir / "x.txt", registry).error().message,
             "unknown output format '.txt' for " + (dir / "x.txt").string() +
                 "; expected .json (keys), .anim (keys), .gltf (keys), .glb (keys), .fake (keys), "
-                ".bvh, .csv or .c3d");
+                ".bvh, .csv, .c3d or .contacts.json (contacts)");
 }
 
 }  // namespace

@@ -33,10 +33,12 @@ struct ContactDetection {
   // The joints that may touch the floor, as names or patterns with * and ? (any case). Empty
   // (default): the feet and toes found by name (contact_joint_patterns()).
   std::vector<std::string> joints;
-  // A joint is slow below this speed, in body sizes per second, > 0.
-  double speed = 0.15;
-  // ... and low within this height above its lowest height over the clip, in body sizes, > 0.
-  double height = 0.06;
+  // A joint is slow below this speed, in body sizes per second, > 0 (15 cm/s for a 175 cm
+  // body; measured on the built-in sample, docs/contacts.md).
+  double speed = 0.085;
+  // ... and low within this height above its lowest height over the clip, in body sizes, > 0
+  // (5 cm for a 175 cm body).
+  double height = 0.03;
   // Hysteresis: a contact ends only when the joint is faster or higher than this many times
   // the thresholds above, >= 1.
   double hysteresis = 1.5;

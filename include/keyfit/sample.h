@@ -24,8 +24,10 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "keyfit/clip.h"
+#include "keyfit/contacts.h"
 #include "keyfit/result.h"
 
 namespace keyfit {
@@ -60,5 +62,15 @@ Skeleton make_sample_skeleton();
 // Options must pass validate_sample_options (asserted in debug builds; in release builds
 // out-of-range values are brought into range).
 Clip make_sample_clip(const SampleOptions& options = {});
+
+// The ground truth of contact detection: the frames where the generator itself plants each
+// foot (LeftFoot, the ankle) and toe joint (LeftToeBase, RightFoot, RightToeBase), from its
+// footprints and foot poses, not from the samples: a joint is planted where its pose (before
+// the jitter) is within `within` (cm; default 5 mm, about the default contact tolerance) of where
+// its current or next footprint holds it with the foot flat. With within = 0 these are the frames
+// where the generator holds it exactly still: the ankle while the foot is flat, the toe joint from
+// foot flat to toe off, both while standing. Sorted by joint, then first frame. Options must pass
+// validate_sample_options.
+std::vector<ContactSpan> sample_contacts(const SampleOptions& options = {}, double within = 0.5);
 
 }  // namespace keyfit

@@ -36,4 +36,8 @@ FormatDescriptor asf_descriptor();  // ASF: reads skeletons
 FormatDescriptor amc_descriptor();  // AMC: reads clips, given their ASF and a frame rate
 }  // namespace asf_amc
 
+namespace contacts_json {
+FormatDescriptor descriptor();  // keyfit's contacts file (.contacts.json): writes contacts
+}  // namespace contacts_json
+
 }  // namespace keyfit

@@ -53,6 +53,9 @@ bool writes_keys(const FormatDescriptor& format) {
 bool writes_quaternion_keys(const FormatDescriptor& format) {
   return bool(format.write_quaternion_keys);
 }
+bool writes_contacts(const FormatDescriptor& format) {
+  return bool(format.write_contacts);
+}
 
 // Each flag of what a format does must come with the function that does it.
 Status check_capabilities(const FormatDescriptor& format) {
@@ -70,6 +73,7 @@ Status check_capabilities(const FormatDescriptor& format) {
       {format.writes.keys, !format.curve_models.empty(), "writes.keys and curve_models"},
       {format.writes.quaternion_keys, bool(format.write_quaternion_keys),
        "writes.quaternion_keys and write_quaternion_keys"},
+      {format.writes.contacts, bool(format.write_contacts), "writes.contacts and write_contacts"},
   };
   for (const auto& pair : pairs) {
     if (pair.flag != pair.function) {
@@ -130,6 +134,12 @@ Status FormatRegistry::add(FormatDescriptor format) {
 }
 
 const FormatDescriptor* FormatRegistry::find(const std::filesystem::path& path) const {
+  const std::filesystem::path stem = path.stem();
+  if (stem.has_extension()) {
+    if (const FormatDescriptor* format =
+            by_extension(lower_extension(stem) + lower_extension(path)))
+      return format;
+  }
   return by_extension(lower_extension(path));
 }
 
@@ -166,7 +176,7 @@ const FormatDescriptor* FormatRegistry::quaternion_keys_writer(
 
 const FormatDescriptor* FormatRegistry::reduction_writer(const std::filesystem::path& path) const {
   return find_if(path, [](const FormatDescriptor& f) {
-    return writes_keys(f) || writes_quaternion_keys(f) || writes_dense(f);
+    return writes_keys(f) || writes_quaternion_keys(f) || writes_dense(f) || writes_contacts(f);
   });
 }
 
@@ -224,13 +234,17 @@ std::string FormatRegistry::reduction_writer_extensions() const {
        })) {
     words.push_back(std::move(word));
   }
+  for (std::string& word : extensions_where(writes_contacts, " (contacts)")) {
+    words.push_back(std::move(word));
+  }
   return alternatives(words);
 }
 
 Status register_builtin_formats(FormatRegistry& registry) {
   for (FormatDescriptor (*describe)() :
        {&bvh::descriptor, &keys_json::descriptor, &maya_anim::descriptor, &csv::descriptor,
-        &gltf::descriptor, &c3d::descriptor, &asf_amc::asf_descriptor, &asf_amc::amc_descriptor}) {
+        &gltf::descriptor, &c3d::descriptor, &asf_amc::asf_descriptor, &asf_amc::amc_descriptor,
+        &contacts_json::descriptor}) {
     if (Status added = registry.add(describe()); !added) return added;
   }
   return {};

@@ -212,6 +212,7 @@ Result<const FormatDescriptor*> reduction_output_format(const std::filesystem::p
 }
 
 ReductionKeys reduction_keys(const FormatDescriptor& format) {
+  if (format.write_contacts) return ReductionKeys::contacts;
   if (format.write_keys) return ReductionKeys::euler;
   if (format.write_quaternion_keys) return ReductionKeys::quaternion;
   return ReductionKeys::curves;
@@ -223,6 +224,8 @@ std::string_view reduction_keys_name(ReductionKeys keys) {
       return "euler";
     case ReductionKeys::quaternion:
       return "quaternion";
+    case ReductionKeys::contacts:
+      return "contacts";
     case ReductionKeys::curves:
       break;
   }
@@ -240,6 +243,14 @@ Status write_reduction(const FormatDescriptor& format, const Reduction& reductio
       return write_quaternion_keys_as(format, reduction.quaternion->keys, output);
     case ReductionKeys::euler:
       return write_keys_as(format, reduction.keyed, output);
+    case ReductionKeys::contacts:
+      if (!reduction.contacts) {
+        return Error{
+            fmt::format("{}: the clip has no contact joints (feet or toes by name, or "
+                        "--contact-joints), so there are no contacts to write",
+                        output.string())};
+      }
+      return write_files(output, format.write_contacts(reduction, output));
     case ReductionKeys::curves:
       break;
   }

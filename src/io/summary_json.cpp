@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "contacts_json.h"
+
 namespace keyfit::summary_json {
 namespace {
 
@@ -161,6 +163,29 @@ Json markers_json(const Reduction& reduction) {
           {"totals", kind_json(reduction.marker)}};
 }
 
+// The contacts found, per joint its spans and skating, and how close the curves kept them.
+Json contact_figures(const Skeleton& skeleton, const ContactFigures& contacts) {
+  Json joints = contacts_json::spans_by_joint(skeleton, contacts.spans, 0);
+  for (std::size_t i = 0; i < contacts.input.size(); ++i) {
+    const Skating& in = contacts.input[i];
+    Json spans = std::move(joints[skeleton.joints[in.joint].name]);
+    Json& joint = joints[skeleton.joints[in.joint].name];
+    joint = {{"spans", std::move(spans)},
+             {"contacts", in.contacts},
+             {"frames", in.frames},
+             {"skating_input", in.distance},
+             {"skating_output",
+              i < contacts.output.size() ? Json(contacts.output[i].distance) : Json(nullptr)}};
+  }
+  const bool measured = !contacts.output.empty();
+  return {{"up_axis", std::string(1, "xyz"[contacts.up_axis])},
+          {"tolerance", contacts.tolerance},
+          {"kept", contacts.kept},
+          {"joints", std::move(joints)},
+          {"max_error", measured ? Json(contacts.max_error) : Json(nullptr)},
+          {"max_error_frame", measured ? Json(contacts.max_error_frame) : Json(nullptr)}};
+}
+
 }  // namespace
 
 std::string format(const Reduction& reduction, std::string_view input,
@@ -198,6 +223,7 @@ std::string format(const Reduction& reduction, std::string_view input,
   if (reduction.quaternion)
     document["quaternion"] = quaternion_json(skeleton, *reduction.quaternion);
   if (!reduction.markers.empty()) document["markers"] = markers_json(reduction);
+  if (reduction.contacts) document["contacts"] = contact_figures(skeleton, *reduction.contacts);
   // A name that is not UTF-8 (a Latin-1 file) gets U+FFFD rather than failing the run.
   return document.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
 }

@@ -166,6 +166,25 @@ void print_marker_summary(const Reduction& reduction) {
              filled, reduction.settings.gaps.max_frames_at(reduction.target.frame_time));
 }
 
+// Per contact joint its contacts and skating, input -> output, and the largest distance of a
+// contact joint from the data during its contacts.
+void print_contacts(const Skeleton& skeleton, const ContactFigures& contacts) {
+  fmt::print("contacts:      up {}, tolerance {:.4g} units, {}\n", "xyz"[contacts.up_axis],
+             contacts.tolerance, contacts.kept ? "kept" : "not kept");
+  for (std::size_t i = 0; i < contacts.input.size(); ++i) {
+    const Skating& in = contacts.input[i];
+    const std::string name = skeleton.joints[static_cast<std::size_t>(in.joint)].name + ":";
+    fmt::print("  {:<12} {} contacts, {} frames, skating {:.4g}", name, in.contacts, in.frames,
+               in.distance);
+    if (i < contacts.output.size()) fmt::print(" -> {:.4g}", contacts.output[i].distance);
+    fmt::print(" units\n");
+  }
+  if (!contacts.output.empty()) {
+    fmt::print("contact error: max {:.5g} units (frame {})\n", contacts.max_error,
+               contacts.max_error_frame);
+  }
+}
+
 // The printed view of the reduction's figures.
 void print_summary(const Reduction& reduction, bool quiet) {
   if (reduction.target.channel_count() == 0) {
@@ -209,6 +228,7 @@ void print_summary(const Reduction& reduction, bool quiet) {
                  *settings.bounds.joint);
     }
   }
+  if (reduction.contacts) print_contacts(reduction.target.skeleton, *reduction.contacts);
   if (reduction.quaternion) print_quaternion_summary(*reduction.quaternion);
   fmt::print("time:          {:.3f} s\n", reduction.seconds);
 }
@@ -422,6 +442,58 @@ int run_command(ReduceOptions options) {
   return run_reduce(std::move(options));
 }
 
+// Ground contacts (contacts.h, docs/contacts.md): which joints, how they are found, what the
+// default method keeps.
+void add_contact_options(CLI::App& command, ContactSettings& contacts,
+                         const CLI::Validator& positive) {
+  auto* group = command.add_option_group("contacts (docs/contacts.md)");
+  ContactDetection& detection = contacts.detection;
+  group
+      ->add_option("--contact-joints", detection.joints,
+                   "Joints that touch the floor, names or patterns with * and ? in any case "
+                   "[the feet and toes by name: *foot*, *toe*, *ankle*]")
+      ->delimiter(',')
+      ->type_name("A,B,...");
+  group->add_flag_callback(
+      "--no-contacts", [&contacts] { contacts.keep = false; },
+      "Do not hold the contact joints to --contact-tolerance (contacts are still found and "
+      "their skating measured)");
+  group
+      ->add_option("--contact-tolerance", contacts.tolerance,
+                   "Largest distance of a contact joint from the data during its contacts, in "
+                   "length units [0.0025 body sizes: 4.4 mm for a 175 cm body]")
+      ->check(positive);
+  group
+      ->add_option("--contact-speed", detection.speed,
+                   "A contact joint is slow below this speed, in body sizes a second")
+      ->capture_default_str()
+      ->check(positive);
+  group
+      ->add_option("--contact-height", detection.height,
+                   "... and low within this height above its lowest, in body sizes")
+      ->capture_default_str()
+      ->check(positive);
+  group
+      ->add_option("--contact-hysteresis", detection.hysteresis,
+                   "A contact ends only beyond this many times the speed or height")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e6));
+  group
+      ->add_option("--contact-min-duration", detection.min_seconds,
+                   "Contacts shorter than this are dropped, in seconds")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+  group
+      ->add_option_function<std::string>(
+          "--up-axis",
+          [&detection](const std::string& axis) {
+            detection.up_axis = static_cast<int>(std::string_view("xyz").find(axis));
+          },
+          "The up axis [from the rest pose: the axis along which the feet lie farthest from "
+          "the root]")
+      ->check(CLI::IsMember({"x", "y", "z"}));
+}
+
 }  // namespace
 
 Command add_reduce_command(CLI::App& app) {
@@ -520,6 +592,7 @@ Command add_reduce_command(CLI::App& app) {
                                ->check(CLI::Range(1, 8));
   fitting->add_flag("--despike", settings.prefilter.despike,
                     "Replace single-frame outliers (marker swaps) before fitting");
+  add_contact_options(*command, settings.contacts, positive);
   PaperOptions& paper = settings.paper;
   auto* group = command->add_option_group("paper method (Önder et al. 2006)");
   group

@@ -23,6 +23,8 @@
 
 namespace keyfit {
 
+struct Reduction;  // reduction.h
+
 // What a reader may be told beyond the path, for formats whose file does not say it all (an
 // AMC needs its ASF skeleton and a frame rate). Formats that take neither refuse both
 // (read_clip in formats.h): a BVH stores its own skeleton and rate.
@@ -87,6 +89,7 @@ struct FormatDescriptor {
     bool markers = false;
     bool keys = false;             // fitted keys (write_keys)
     bool quaternion_keys = false;  // keys of quaternions and translations (write_quaternion_keys)
+    bool contacts = false;         // a reduction's ground contacts (write_contacts)
   } writes;
   // Curve models write_keys stores exactly; empty when the format writes no keys.
   std::vector<CurveModel> curve_models;
@@ -103,6 +106,7 @@ struct FormatDescriptor {
   Writer<Clip> write_clip;
   Writer<KeyedClip> write_keys;
   Writer<QuaternionKeys> write_quaternion_keys;  // needs RotationForm::quaternion
+  Writer<Reduction> write_contacts;              // a reduction with contacts (Reduction::contacts)
 };
 
 class FormatRegistry {
@@ -115,7 +119,9 @@ class FormatRegistry {
   Status add(FormatDescriptor format);
 
   const std::vector<FormatDescriptor>& formats() const { return formats_; }
-  // The format a path's extension (in any letter case) belongs to; null when none.
+  // The format a path's extension (in any letter case) belongs to; null when none. A double
+  // extension wins over the last one alone: "walk.contacts.json" is a contacts file, not a key
+  // file.
   const FormatDescriptor* find(const std::filesystem::path& path) const;
   // As find, and null unless the format can do what is asked.
   const FormatDescriptor* clip_reader(const std::filesystem::path& path) const;

@@ -67,8 +67,9 @@ Result<const FormatDescriptor*> reduction_output_format(
 // Which keys a reduction's output in `format` holds: the Euler keys (a format that writes keys:
 // the key file, .anim), else the quaternion keys (one that writes them: glTF), else the Euler keys'
 // curves sampled at every frame (the others: BVH, CSV). A run fits the forms its outputs need
-// (KeyForms). Names for the summary: "quaternion", "euler", "curves".
-enum class ReductionKeys : std::uint8_t { euler, quaternion, curves };
+// (KeyForms). A contacts file (.contacts.json) gets no keys, the contacts the run found.
+// Names for the summary: "quaternion", "euler", "curves", "contacts".
+enum class ReductionKeys : std::uint8_t { euler, quaternion, curves, contacts };
 ReductionKeys reduction_keys(const FormatDescriptor& format);
 std::string_view reduction_keys_name(ReductionKeys keys);
 
