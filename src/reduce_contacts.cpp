@@ -53,7 +53,9 @@ ContactFigures measure_contacts(const Clip& target, const Clip& fitted, const Co
   figures.kept = settings.contacts.keep && settings.method == Method::tolerance;
   figures.tolerance = settings.contacts.tolerance_for(target.skeleton);
   figures.input = foot_skating(target, plan.spans, plan.up_axis);
-  if (fitted.channel_count() != target.channel_count() || target.channel_count() == 0) {
+  // Without Euler keys (glTF outputs only) the curves have no samples to measure.
+  if (!settings.forms.euler || fitted.samples.size() != target.samples.size() ||
+      target.channel_count() == 0) {
     return figures;
   }
   figures.output = foot_skating(fitted, plan.spans, plan.up_axis);

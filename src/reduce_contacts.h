@@ -22,8 +22,8 @@ struct ContactPlan {
 Result<std::optional<ContactPlan>> plan_contacts(const Clip& clip, const ContactSettings& settings);
 
 // Skating of the target and of the curves over the plan's spans, and how far the curves' contact
-// joints are from the target's there. `fitted` without channels (no Euler keys): no output
-// figures.
+// joints are from the target's there. Without Euler keys (settings.forms.euler off) no
+// output figures.
 ContactFigures measure_contacts(const Clip& target, const Clip& fitted, const ContactPlan& plan,
                                 const ReduceSettings& settings);
 

@@ -424,7 +424,8 @@ TEST(Cli, UnknownExtensionMessagesNameTheKnownFormats) {
        "unknown output format '.txt'; expected .bvh, .anim, .csv, .gltf, .glb or .c3d"},
       {{"reduce", input.string(), "-o", text},
        "unknown output format '.txt' for " + text +
-           "; expected .json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv or .c3d"},
+           "; expected .json (keys), .anim (keys), .gltf (keys), .glb (keys), .bvh, .csv, .c3d or "
+           ".contacts.json (contacts)"},
       {{"reduce", (dir / "in.txt").string(), "-o", (dir / "k.json").string()},
        "unknown input format '.txt'; expected .bvh, .json, .gltf, .glb, .c3d or .amc"},
   };
