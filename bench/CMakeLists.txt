@@ -51,3 +51,10 @@ endif()
 add_executable(keyfit_gap_filling gap_filling.cpp)
 target_link_libraries(keyfit_gap_filling PRIVATE keyfit_core CLI11::CLI11 keyfit_warnings)
 target_compile_definitions(keyfit_gap_filling PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
+
+# The contacts benchmark: keys and contact errors with and without contact keeping, and the
+# shell distance against a joint tolerance alone (contacts.cpp).
+# Run: build/bench/keyfit_contacts [bvh folder]
+add_executable(keyfit_contacts contacts.cpp)
+target_link_libraries(keyfit_contacts PRIVATE keyfit_core keyfit_warnings)
+target_compile_definitions(keyfit_contacts PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")

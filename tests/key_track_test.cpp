@@ -27,7 +27,7 @@ struct TwoChannels {
       for (int f = 0; f < frames; ++f) {
         data[c][f] = std::sin(0.05 * f * (c + 1)) * 10.0 + 0.05 * noise();
       }
-      targets.push_back({data[c], 0.3, 0.05, std::vector<double>(frames, 0.0), false, 0.0, {}});
+      targets.push_back({data[c], 0.3, 0.05, std::vector<double>(frames, 0.0), false, 0.0, {}, {}});
     }
   }
   std::vector<double> data[2];
@@ -178,7 +178,7 @@ TEST(KeyTrack, GroupFitKeepsEachChannelsJumps) {
   std::vector<double> values(300);
   for (int f = 0; f < 300; ++f) values[f] = std::sin(0.03 * f) + (f > 150 ? 20.0 : 0.0);
   const std::vector<ChannelTarget> targets = {
-      {values, 0.05, 0.001, std::vector<double>(300, 0.0), false, 0.0, {}}};
+      {values, 0.05, 0.001, std::vector<double>(300, 0.0), false, 0.0, {}, {}}};
   const KeyTrack track = fit_group(targets, 300, SelectionOptions{});
   expect_consistent(track);
   EXPECT_EQ(track.jumps(0), find_jumps(values, kTuning.jump_ratio, 0.001, 2 * 0.05));

@@ -15,8 +15,8 @@
 
 #include "keyfit/fit/filters.h"
 #include "keyfit/keyed_clip.h"
-#include "keyfit/reduce.h"
 #include "keyfit/noise.h"
+#include "keyfit/reduce.h"
 #include "keyfit/rotation.h"
 #include "test_support.h"
 

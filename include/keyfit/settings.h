@@ -49,6 +49,11 @@ struct Bounds {
   // World-space distance between every joint's (and end site's) position from the curves and
   // from the data, in length units, > 0. Unset (default): not used.
   std::optional<double> joint;
+  // With `joint`: the same bound also holds for the points at this distance from every joint
+  // along its three axes (ACL's virtual vertices), so that a joint's own rotation counts, an
+  // end joint's too, in world space at the scale of the body part; in length units, > 0 (3 cm
+  // for a human). Unset (default): not used. Without `joint` it is an error.
+  std::optional<double> shell;
   // Markers: the 3D distance between a marker's curve and its data at every frame it was seen,
   // in length units, > 0. Unset (default): automatic, from the jitter of each axis.
   std::optional<double> marker;

@@ -23,6 +23,13 @@ struct ChannelTarget {
   // When not empty, the bound is measured against these samples instead of `data`, which the
   // curve is then only fitted to (an estimate of the motion standing in for the samples).
   std::span<const double> bound_data;
+  // When not empty, per frame, the share of `tolerance` (0 to 1) allowed there: tighter bounds
+  // over some frames (a ground contact's), 0 where the curve must meet the samples.
+  std::span<const double> scale;
+
+  double tolerance_at(int frame) const {
+    return scale.empty() ? tolerance : tolerance * scale[frame];
+  }
 };
 
 struct SelectionOptions {

@@ -53,7 +53,9 @@ std::vector<ChannelTarget> targets_of(const ClipFitState& state, const std::vect
                        state.slope_prior[c],
                        state.noisy[c] != 0,
                        kTuning.band_floor_factor * floor,
-                       {}});
+                       {},
+                       state.frame_scale.empty() ? std::span<const double>()
+                                                 : std::span<const double>(state.frame_scale[c])});
   }
   return targets;
 }

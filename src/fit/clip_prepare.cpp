@@ -72,7 +72,7 @@ int longest_chain(const Skeleton& skeleton) {
 }
 
 // A joint tolerance splits into channel tolerances by each joint's reach; they are tightened
-// later (tighten_joints) wherever the measured world-space error is still too large.
+// later (meet_world_bounds) wherever the measured world-space error is still too large.
 void split_joint_tolerance(ClipFitState& state) {
   const ReduceSettings& options = state.settings;
   const Clip& target = state.result.target;
@@ -85,7 +85,9 @@ void split_joint_tolerance(ClipFitState& state) {
     double bound = budget;
     if (kind_of(ref.type) == ChannelKind::rotation) {
       // Three angles at one joint: their errors add up to at most sqrt(3) times one.
-      const double radians = budget / std::max(reach[ref.joint], 1e-9) / std::sqrt(3.0);
+      // A shell point at distance D moves by D times a joint's own rotation error.
+      const double arm = std::max(reach[ref.joint], options.bounds.shell.value_or(0.0));
+      const double radians = budget / std::max(arm, 1e-9) / std::sqrt(3.0);
       bound = radians * 180.0 / std::numbers::pi;
     }
     const bool given = kind_of(ref.type) == ChannelKind::rotation

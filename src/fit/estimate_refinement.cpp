@@ -38,8 +38,11 @@ ChannelTarget estimate_target(const ChannelTarget& channel, const KeyTrack& fit,
     std::fill(estimate.begin() + layout.frames[k], estimate.begin() + layout.frames[k + 1] + 1,
               fit.values(c).value[k]);
   }
+  // Tighter bounds over some frames (ChannelTarget::scale) tighten the band and the clamp alike.
   for (int f = 0; f < frames; ++f) {
-    estimate[f] = std::clamp(estimate[f], channel.data[f] - reach, channel.data[f] + reach);
+    const double share = channel.scale.empty() ? 1.0 : channel.scale[f];
+    estimate[f] =
+        std::clamp(estimate[f], channel.data[f] - share * reach, channel.data[f] + share * reach);
   }
   ChannelTarget target = channel;
   target.data = estimate;

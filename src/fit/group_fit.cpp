@@ -43,6 +43,7 @@ KeyTrack fit_with_holds(std::span<const ChannelTarget> channels, int frame_count
 Spans candidate_holds(std::span<const ChannelTarget> channels, int frame_count,
                       const SelectionOptions& options, const Spans* still_regions) {
   Spans spans = still_spans(channels, frame_count, options.min_hold_frames, options.mean_window);
+  std::erase_if(spans, [&](const auto& span) { return !hold_fits(channels, span); });
   if (!still_regions) return spans;
   Spans within;
   for (const auto& span : spans) {

@@ -31,10 +31,10 @@ double worst_ratio(std::span<const ChannelTarget> channels, const KeyTrack& fit,
   double worst = 0;
   for (std::size_t c = 0; c < channels.size(); ++c) {
     evaluate_layout(fit.layout(), fit.values(c), first_key, last_key, curve);
-    const double tolerance = channels[c].tolerance;
     const std::span<const double> reference =
         channels[c].bound_data.empty() ? channels[c].data : channels[c].bound_data;
     for (std::size_t i = 0; i < curve.size(); ++i) {
+      const double tolerance = channels[c].tolerance_at(base + static_cast<int>(i));
       const double error = std::abs(curve[i] - reference[base + i]);
       const double ratio = tolerance > 0 ? error / tolerance : (error > 0 ? 1e300 : 0.0);
       if (ratio > worst) {

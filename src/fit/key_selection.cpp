@@ -12,8 +12,9 @@ namespace keyfit::fit {
 namespace {
 
 // Least squares of one segment [a, b] with free ends and handles at a third; true when every
-// frame is within `limit`.
-bool free_segment_fits(std::span<const double> data, int a, int b, double limit) {
+// frame is within `margin` of the channel's tolerance there.
+bool free_segment_fits(const ChannelTarget& channel, int a, int b, double margin) {
+  const std::span<const double> data = channel.data;
   const int n = b - a + 1;
   if (n <= 4) return true;  // four unknowns meet four frames exactly
   numerics::SmallMatrix<4> m{};
@@ -35,14 +36,14 @@ bool free_segment_fits(std::span<const double> data, int a, int b, double limit)
   for (int f = a; f <= b; ++f) {
     const auto h = hermite_basis((f - a) / d);
     const double y = h[0] * x[0] + h[1] * x[1] + h[2] * x[2] + h[3] * x[3];
-    if (std::abs(y - (data[f] - mean)) > limit) return false;
+    if (std::abs(y - (data[f] - mean)) > margin * channel.tolerance_at(f)) return false;
   }
   return true;
 }
 
 bool group_segment_fits(std::span<const ChannelTarget> channels, int a, int b, double margin) {
   for (const ChannelTarget& channel : channels) {
-    if (!free_segment_fits(channel.data, a, b, margin * channel.tolerance)) return false;
+    if (!free_segment_fits(channel, a, b, margin)) return false;
   }
   return true;
 }
@@ -135,19 +136,40 @@ std::vector<int> greedy_frames(std::span<const ChannelTarget> channels,
 }
 
 // The mean of a hold's samples, moved as little as needed to keep every sample within the
-// tolerance (the span's range is at most 1.8 tolerances, so there is room).
+// tolerance (the span's range is at most 1.8 tolerances, so there is room; with tighter
+// bounds over some frames, hold_fits checks that there is).
 double hold_value(const ChannelTarget& channel, const std::array<int, 2>& span) {
-  const auto data = channel.data.subspan(span[0], span[1] - span[0] + 1);
-  const auto [lo, hi] = std::minmax_element(data.begin(), data.end());
   double mean = 0;
-  for (double x : data) mean += x;
-  mean /= static_cast<double>(data.size());
-  const double tolerance = channel.tolerance;
-  return std::clamp(mean, std::min(*hi - tolerance, 0.5 * (*lo + *hi)),
-                    std::max(*lo + tolerance, 0.5 * (*lo + *hi)));
+  double lowest = -std::numeric_limits<double>::infinity();
+  double highest = std::numeric_limits<double>::infinity();
+  for (int f = span[0]; f <= span[1]; ++f) {
+    mean += channel.data[f];
+    lowest = std::max(lowest, channel.data[f] - channel.tolerance_at(f));
+    highest = std::min(highest, channel.data[f] + channel.tolerance_at(f));
+  }
+  mean /= span[1] - span[0] + 1;
+  const double middle = 0.5 * (lowest + highest);
+  return std::clamp(mean, std::min(lowest, middle), std::max(highest, middle));
 }
 
 }  // namespace
+
+bool hold_fits(std::span<const ChannelTarget> channels, const std::array<int, 2>& span) {
+  if (std::all_of(channels.begin(), channels.end(),
+                  [](const ChannelTarget& channel) { return channel.scale.empty(); })) {
+    return true;  // the still-span tests have kept the range within the tolerance
+  }
+  for (const ChannelTarget& channel : channels) {
+    double lowest = -std::numeric_limits<double>::infinity();
+    double highest = std::numeric_limits<double>::infinity();
+    for (int f = span[0]; f <= span[1]; ++f) {
+      lowest = std::max(lowest, channel.data[f] - channel.tolerance_at(f));
+      highest = std::min(highest, channel.data[f] + channel.tolerance_at(f));
+    }
+    if (lowest > highest) return false;
+  }
+  return true;
+}
 
 KeyTrack initial_layout(std::span<const ChannelTarget> channels, MandatoryKeys mandatory,
                         const std::vector<std::array<int, 2>>& spans,

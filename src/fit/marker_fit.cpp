@@ -106,6 +106,7 @@ std::vector<MarkerKey> fit_run(const Marker& marker, const Run& run,
                        priors[axis],
                        marker.noisy[axis] != 0,
                        kTuning.band_floor_factor * floor,
+                       {},
                        {}});
   }
   const KeyTrack fit = fit_group(targets, length, selection);

@@ -144,6 +144,7 @@ std::vector<ChannelTarget> targets_of(const State& state, const Track& track) {
                        track.slope_prior[i],
                        track.noisy[i] != 0,
                        kTuning.band_floor_factor * floor,
+                       {},
                        {}});
   }
   return targets;

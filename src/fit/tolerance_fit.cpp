@@ -20,7 +20,7 @@ Result<ToleranceFit> reduce_to_tolerance(const Clip& clip, const ReduceSettings&
   if (settings.forms.euler) {
     fit::select_group_keys(state);
     report(0.5);
-    fit::tighten_joints(state);
+    fit::meet_world_bounds(state);
   } else {
     fit::no_euler_keys(state);
   }

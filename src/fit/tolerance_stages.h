@@ -23,6 +23,9 @@ struct ClipFitState {
   std::vector<double> tolerance;
   std::vector<unsigned char> noisy;  // the tolerance is automatic, from the jitter
   std::vector<std::vector<double>> slope_prior;
+  // Per channel, empty or per frame the share of its tolerance allowed there (ChannelTarget::
+  // scale): tightened over ground contacts by the world bounds stage.
+  std::vector<std::vector<double>> frame_scale;
   // The automatic tolerance's multiple of the jitter, and with a joint tolerance the world
   // distance each rotating joint of the longest chain may add (set_tolerances).
   double jitter_factor = 0.0;
@@ -59,10 +62,15 @@ void select_group_keys(ClipFitState& state);
 // Refits the groups `which` with the current tolerances and rewrites result.keyed.
 void refit_groups(ClipFitState& state, const std::vector<int>& which);
 
-// Joint tightening (joint_tightening.cpp), with a joint tolerance: takes the keys; tightens the
-// channels above every joint still too far off and refits their groups until every joint is
-// within the bound (or Tuning::joint_rounds rounds); gives result.max_joint_error.
-void tighten_joints(ClipFitState& state);
+// World bounds (world_bounds.cpp), with a joint tolerance or contacts to keep: takes the keys;
+// measures every joint's (and with a shell distance every shell point's) world error over the
+// clip, and every kept contact joint's over its contact's frames; tightens the channels that
+// move whatever is too far off and refits their groups. Joints and shell points: the channels'
+// tolerances, until every one is within the bound (or Tuning::joint_rounds rounds); gives
+// result.max_joint_error. Contacts: the channels' tolerances over the contact's frames only
+// (frame_scale), and after Tuning::contact_rounds misses the curves on the data there, so that
+// every contact holds.
+void meet_world_bounds(ClipFitState& state);
 
 // Without KeyForms::euler (tolerance_fit.cpp): result.keyed gets the clip's skeleton and no
 // channels.

@@ -70,6 +70,9 @@ struct Tuning {
   double joint_aim = 0.9;
   double joint_min_factor = 0.3;
   double joint_max_factor = 0.9;
+  // Contacts: the channels that move a contact joint are tightened over its frames the same
+  // way; after this many misses the curves meet the data there (the guarantee).
+  int contact_rounds = 8;
 
   // Quaternion keys with a given rotation bound: the components are held to this share of the
   // error that guarantees the angle (their errors rarely align); frames still over then get a

@@ -486,6 +486,12 @@ Command add_reduce_command(CLI::App& app) {
                    "the curves and from the data, in length units")
       ->check(positive);
   fitting
+      ->add_option("--shell-distance", settings.bounds.shell,
+                   "With --joint-tolerance, hold the points at this distance from every joint "
+                   "along its three axes to that bound too, so that every joint's own rotation "
+                   "counts (3 cm for a human), in length units")
+      ->check(positive);
+  fitting
       ->add_option("--marker-tolerance", settings.bounds.marker,
                    "Largest 3D distance allowed between a marker's curve and its data at every "
                    "frame it was seen, in length units [automatic: from each axis's jitter, as "

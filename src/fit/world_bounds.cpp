@@ -1,0 +1,187 @@
+// The world bounds stage of the default method (tolerance_stages.h): joint positions, shell
+// points and ground contacts, measured in world space on the Euler keys' curves and met by
+// tightening the channels above whatever is too far off.
+#include <algorithm>
+#include <array>
+
+#include "fit/tolerance_stages.h"
+#include "keyfit/kinematics.h"
+
+namespace keyfit::fit {
+namespace {
+
+// The largest errors of one round, per joint (positions, shell points) and per contact span.
+struct WorldErrors {
+  std::vector<double> joint;
+  std::vector<double> shell;
+  std::vector<double> contact;
+};
+
+// The contacts to keep: the given spans, with keep on.
+std::span<const ContactSpan> kept_contacts(const ClipFitState& state) {
+  const ContactSettings& contacts = state.settings.contacts;
+  if (!contacts.keep || !contacts.spans) return {};
+  return *contacts.spans;
+}
+
+// The largest distance between the points at `distance` along the three axes of a and b.
+double shell_error(const JointTransform& a, const JointTransform& b, double distance) {
+  double worst = 0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d pa = a.position + distance * a.rotation.col(k);
+    const Eigen::Vector3d pb = b.position + distance * b.rotation.col(k);
+    worst = std::max(worst, (pa - pb).norm());
+  }
+  return worst;
+}
+
+WorldErrors measure(const ClipFitState& state, const Clip& fitted,
+                    const std::vector<std::vector<int>>& spans_at) {
+  const Clip& target = state.result.target;
+  const Bounds& bounds = state.settings.bounds;
+  const std::span<const ContactSpan> contacts = kept_contacts(state);
+  const std::size_t joints = target.skeleton.joints.size();
+  WorldErrors errors{std::vector<double>(joints, 0.0), std::vector<double>(joints, 0.0),
+                     std::vector<double>(contacts.size(), 0.0)};
+  std::vector<double> values_a;
+  std::vector<double> values_b;
+  std::vector<JointTransform> world_a;
+  std::vector<JointTransform> world_b;
+  const bool every_frame = bounds.joint.has_value();
+  for (int f = 0; f < target.frame_count; ++f) {
+    if (!every_frame && spans_at[f].empty()) continue;
+    gather_frame(target, f, values_a);
+    gather_frame(fitted, f, values_b);
+    joint_transforms(target.skeleton, values_a, world_a);
+    joint_transforms(fitted.skeleton, values_b, world_b);
+    for (std::size_t j = 0; every_frame && j < joints; ++j) {
+      errors.joint[j] =
+          std::max(errors.joint[j], (world_a[j].position - world_b[j].position).norm());
+      if (bounds.shell) {
+        errors.shell[j] =
+            std::max(errors.shell[j], shell_error(world_a[j], world_b[j], *bounds.shell));
+      }
+    }
+    for (int s : spans_at[f]) {
+      const int j = contacts[s].joint;
+      errors.contact[s] =
+          std::max(errors.contact[s], (world_a[j].position - world_b[j].position).norm());
+    }
+  }
+  return errors;
+}
+
+// The channels that move joint j's position: every channel of its ancestors and its own
+// translations; with `own_rotation` (shell points), its own rotations too.
+std::vector<int> channels_moving(const Skeleton& skeleton, int j, bool own_rotation) {
+  std::vector<int> channels;
+  const Joint& joint = skeleton.joints[j];
+  for (std::size_t i = 0; i < joint.channels.size(); ++i) {
+    if (own_rotation || kind_of(joint.channels[i]) != ChannelKind::rotation) {
+      channels.push_back(joint.channel_offset + static_cast<int>(i));
+    }
+  }
+  for (int a = joint.parent; a >= 0; a = skeleton.joints[a].parent) {
+    const Joint& ancestor = skeleton.joints[a];
+    for (std::size_t i = 0; i < ancestor.channels.size(); ++i) {
+      channels.push_back(ancestor.channel_offset + static_cast<int>(i));
+    }
+  }
+  return channels;
+}
+
+double tightening(double error, double bound) {
+  return std::clamp(kTuning.joint_aim * bound / error, kTuning.joint_min_factor,
+                    kTuning.joint_max_factor);
+}
+
+// Tightens, over the whole clip, the channels that move every joint (or shell point) whose
+// error is over the bound; marks their groups in `refit`.
+void tighten_joints(ClipFitState& state, const WorldErrors& errors,
+                    const std::vector<int>& group_of, std::vector<unsigned char>& refit) {
+  const Skeleton& skeleton = state.result.target.skeleton;
+  const double bound = *state.settings.bounds.joint;
+  for (std::size_t j = 0; j < errors.joint.size(); ++j) {
+    const double error = std::max(errors.joint[j], errors.shell[j]);
+    if (error <= bound) continue;
+    const bool own = errors.shell[j] > bound;
+    for (int c : channels_moving(skeleton, static_cast<int>(j), own)) {
+      state.tolerance[c] *= tightening(error, bound);
+      refit[group_of[c]] = 1;
+    }
+  }
+}
+
+// Tightens, over the frames of contact s only, the channels that move its joint by `factor`
+// (0: the curves meet the data there); marks their groups in `refit`.
+void tighten_contact(ClipFitState& state, const ContactSpan& span, double factor,
+                     const std::vector<int>& group_of, std::vector<unsigned char>& refit) {
+  const int frames = state.result.target.frame_count;
+  if (state.frame_scale.empty()) state.frame_scale.resize(state.result.target.channel_count());
+  for (int c : channels_moving(state.result.target.skeleton, span.joint, false)) {
+    std::vector<double>& scale = state.frame_scale[c];
+    if (scale.empty()) scale.assign(frames, 1.0);
+    for (int f = std::max(span.first, 0); f <= std::min(span.last, frames - 1); ++f) {
+      scale[f] *= factor;
+    }
+    refit[group_of[c]] = 1;
+  }
+}
+
+std::vector<std::vector<int>> spans_by_frame(const ClipFitState& state) {
+  std::vector<std::vector<int>> spans_at(state.result.target.frame_count);
+  const std::span<const ContactSpan> contacts = kept_contacts(state);
+  for (std::size_t s = 0; s < contacts.size(); ++s) {
+    const int last = std::min(contacts[s].last, state.result.target.frame_count - 1);
+    for (int f = std::max(contacts[s].first, 0); f <= last; ++f) {
+      spans_at[f].push_back(static_cast<int>(s));
+    }
+  }
+  return spans_at;
+}
+
+}  // namespace
+
+void meet_world_bounds(ClipFitState& state) {
+  const std::span<const ContactSpan> contacts = kept_contacts(state);
+  const std::optional<double>& joint = state.settings.bounds.joint;
+  if (!joint && contacts.empty()) return;
+  ToleranceFit& result = state.result;
+  const double contact_bound = state.settings.contacts.tolerance_for(result.target.skeleton);
+  std::vector<int> group_of(result.target.channel_count());
+  for (std::size_t g = 0; g < state.groups.size(); ++g) {
+    for (int c : state.groups[g]) group_of[c] = static_cast<int>(g);
+  }
+  const std::vector<std::vector<int>> spans_at = spans_by_frame(state);
+  std::vector<int> misses(contacts.size(), 0);
+  // A contact missed kContactRounds times gets the curves on the data over its frames, after
+  // which it holds whatever the other refits do: the rounds end.
+  for (int round = 0;; ++round) {
+    const WorldErrors errors = measure(state, sample_keyed_clip(result.keyed), spans_at);
+    double worst = 0;
+    for (std::size_t j = 0; j < errors.joint.size(); ++j) {
+      worst = std::max({worst, errors.joint[j], errors.shell[j]});
+    }
+    if (joint) {
+      result.max_joint_error = *std::max_element(errors.joint.begin(), errors.joint.end());
+    }
+    const bool joints_left = joint && worst > *joint && round < kTuning.joint_rounds;
+    std::vector<unsigned char> refit(state.groups.size(), 0);
+    if (joints_left) tighten_joints(state, errors, group_of, refit);
+    for (std::size_t s = 0; s < contacts.size(); ++s) {
+      // Past the last miss the curves are on the data: only rounding is left.
+      if (errors.contact[s] <= contact_bound || misses[s] > kTuning.contact_rounds) continue;
+      const bool last = ++misses[s] > kTuning.contact_rounds;
+      tighten_contact(state, contacts[s], last ? 0.0 : tightening(errors.contact[s], contact_bound),
+                      group_of, refit);
+    }
+    std::vector<int> which;
+    for (std::size_t g = 0; g < refit.size(); ++g) {
+      if (refit[g]) which.push_back(static_cast<int>(g));
+    }
+    if (which.empty()) break;
+    refit_groups(state, which);
+  }
+}
+
+}  // namespace keyfit::fit
