@@ -128,14 +128,16 @@ void expect_contacts_kept(const Clip& clip, double units, double share) {
 TEST(ContactKeep, SampleKeepsEveryContactInEveryCase) {
   SampleOptions options;
   options.duration_seconds = 5;
-  expect_contacts_kept(make_sample_clip(options), 1.0, 0.6);
+  options.jitter_degrees = 0;
+  options.jitter_units = 0;
+  expect_contacts_kept(make_sample_clip(options), 1.0, 1.0);
 }
 
 TEST(ContactKeep, RealWalkKeepsEveryContactInEveryCase) {
   KEYFIT_REQUIRE_MOCAP("bvh");
   const Result<Clip> clip = read_clip(testing::mocap_dir("bvh") / "cmu_131_01.bvh");
   ASSERT_TRUE(clip) << clip.error().message;
-  expect_contacts_kept(*clip, 1.0, 0.6);
+  expect_contacts_kept(*clip, 1.0, 1.0);
 }
 
 // A contact the data hold exactly (the sample without jitter) stays within the tolerance, with
