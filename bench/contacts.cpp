@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
   fmt::print("{:<42} {:>4} {:>5} {:>7} {:>7} {:>6} {:>8} {:>8} {:>6} {:>6}\n", "file", "deg",
              "spans", "keys", "+cont", "+%", "err", "tol", "s", "+s");
   std::vector<std::pair<std::string, Clip>> clips;
-  long long sums[2][2] = {{0, 0}, {0, 0}};
+  int sums[2][2] = {{0, 0}, {0, 0}};
   for (const auto& path : files) {
     Result<Clip> clip = read_clip(path);
     if (!clip) continue;
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
   }
   for (int t = 0; t < 2; ++t) {
     fmt::print("all at {} deg: {} keys, {} with contacts ({:+.1f}%)\n", t == 0 ? 0.5 : 1.0,
-               sums[t][0], sums[t][1], 100.0 * (sums[t][1] - sums[t][0]) / sums[t][0]);
+               sums[t][0], sums[t][1], 100.0 * (sums[t][1] - sums[t][0]) / std::max(sums[t][0], 1));
   }
   fmt::print("\njoint tolerance 0.005 body sizes, shell 0.017 body sizes (contacts off)\n");
   fmt::print("{:<42} {:>7} {:>7} {:>9} {:>9}\n", "file", "keys", "+shell", "end deg", "+shell");
