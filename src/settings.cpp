@@ -76,8 +76,8 @@ Status Bounds::validate() const {
   if (Status s = check_optional_positive(shell, "bounds.shell", "length units"); !s) return s;
   if (shell && !joint) {
     return Error{
-        "bounds.shell (a shell distance) needs bounds.joint (a joint tolerance), the "
-        "bound its points are held to"};
+        "bounds.shell (a shell distance, --shell-distance) needs bounds.joint (a joint "
+        "tolerance, --joint-tolerance), the bound its points are held to"};
   }
   return check_optional_positive(marker, "bounds.marker", "length units");
 }

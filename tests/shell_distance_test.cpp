@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string>
 
 #include "keyfit/io/formats.h"
 #include "keyfit/kinematics.h"
@@ -79,6 +81,24 @@ TEST(ShellDistance, NeedsAJointTolerance) {
   EXPECT_TRUE(bounds.validate());
   bounds.shell = -1.0;
   EXPECT_FALSE(bounds.validate());
+}
+
+// The program: --shell-distance alone fails naming --joint-tolerance, with no output; with it
+// the run succeeds and holds the joint tolerance.
+TEST(ShellDistance, CommandLine) {
+  const std::filesystem::path dir = testing::scratch_dir();
+  const std::string walk = (dir / "walk.bvh").string();
+  const std::string out = (dir / "out.json").string();
+  ASSERT_EQ(testing::run_keyfit({"sample", "--duration", "2", walk}).exit_code, 0);
+  const testing::RunResult alone =
+      testing::run_keyfit({"reduce", walk, "--shell-distance", "3", "-o", out});
+  EXPECT_NE(alone.exit_code, 0);
+  EXPECT_NE(alone.err.find("--joint-tolerance"), std::string::npos) << testing::describe(alone);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const testing::RunResult both = testing::run_keyfit(
+      {"reduce", walk, "--shell-distance", "3", "--joint-tolerance", "0.5", "-o", out});
+  EXPECT_EQ(both.exit_code, 0) << testing::describe(both);
+  EXPECT_NE(both.out.find("joint error:"), std::string::npos);
 }
 
 }  // namespace
