@@ -73,6 +73,11 @@ struct Tuning {
   // Contacts: the channels that move a contact joint are tightened over its frames the same
   // way; after this many misses the curves meet the data there (the guarantee).
   int contact_rounds = 8;
+  // ... and only where the contact is missed within 50 ms (at least 2 frames). On cmu_131_01
+  // with keys per joint at 1 deg, 1 unit: 2 frames 6918 keys, 6 frames (50 ms) 4170, against
+  // 3282 without contacts; with keys per channel 3203 and 3276.
+  double contact_margin_seconds = 0.05;
+  int min_contact_margin = 2;
 
   // Quaternion keys with a given rotation bound: the components are held to this share of the
   // error that guarantees the angle (their errors rarely align); frames still over then get a

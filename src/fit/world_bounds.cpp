@@ -3,6 +3,7 @@
 // tightening the channels above whatever is too far off.
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "fit/tolerance_stages.h"
 #include "keyfit/kinematics.h"
@@ -10,18 +11,28 @@
 namespace keyfit::fit {
 namespace {
 
-// The largest errors of one round, per joint (positions, shell points) and per contact span.
+// The largest errors of one round, per joint (positions, shell points) and per contact span,
+// and per contact the error at each of its frames.
 struct WorldErrors {
   std::vector<double> joint;
   std::vector<double> shell;
   std::vector<double> contact;
+  std::vector<std::vector<double>> contact_at;
 };
 
-// The contacts to keep: the given spans, with keep on.
-std::span<const ContactSpan> kept_contacts(const ClipFitState& state) {
+// The contacts to keep: the given spans, with keep on, within the clip's joints and frames.
+std::vector<ContactSpan> kept_contacts(const ClipFitState& state) {
   const ContactSettings& contacts = state.settings.contacts;
   if (!contacts.keep || !contacts.spans) return {};
-  return *contacts.spans;
+  const Clip& target = state.result.target;
+  std::vector<ContactSpan> kept;
+  for (ContactSpan span : *contacts.spans) {
+    span.last = std::min(span.last, target.frame_count - 1);
+    const bool joint =
+        span.joint >= 0 && span.joint < static_cast<int>(target.skeleton.joints.size());
+    if (joint && span.first >= 0 && span.first <= span.last) kept.push_back(span);
+  }
+  return kept;
 }
 
 // The largest distance between the points at `distance` along the three axes of a and b.
@@ -36,13 +47,17 @@ double shell_error(const JointTransform& a, const JointTransform& b, double dist
 }
 
 WorldErrors measure(const ClipFitState& state, const Clip& fitted,
+                    const std::vector<ContactSpan>& contacts,
                     const std::vector<std::vector<int>>& spans_at) {
   const Clip& target = state.result.target;
   const Bounds& bounds = state.settings.bounds;
-  const std::span<const ContactSpan> contacts = kept_contacts(state);
   const std::size_t joints = target.skeleton.joints.size();
   WorldErrors errors{std::vector<double>(joints, 0.0), std::vector<double>(joints, 0.0),
-                     std::vector<double>(contacts.size(), 0.0)};
+                     std::vector<double>(contacts.size(), 0.0),
+                     std::vector<std::vector<double>>(contacts.size())};
+  for (std::size_t s = 0; s < contacts.size(); ++s) {
+    errors.contact_at[s].assign(contacts[s].last - contacts[s].first + 1, 0.0);
+  }
   std::vector<double> values_a;
   std::vector<double> values_b;
   std::vector<JointTransform> world_a;
@@ -64,8 +79,9 @@ WorldErrors measure(const ClipFitState& state, const Clip& fitted,
     }
     for (int s : spans_at[f]) {
       const int j = contacts[s].joint;
-      errors.contact[s] =
-          std::max(errors.contact[s], (world_a[j].position - world_b[j].position).norm());
+      const double error = (world_a[j].position - world_b[j].position).norm();
+      errors.contact_at[s][f - contacts[s].first] = error;
+      errors.contact[s] = std::max(errors.contact[s], error);
     }
   }
   return errors;
@@ -112,28 +128,44 @@ void tighten_joints(ClipFitState& state, const WorldErrors& errors,
   }
 }
 
-// Tightens, over the frames of contact s only, the channels that move its joint by `factor`
-// (0: the curves meet the data there); marks their groups in `refit`.
-void tighten_contact(ClipFitState& state, const ContactSpan& span, double factor,
-                     const std::vector<int>& group_of, std::vector<unsigned char>& refit) {
+// Per frame of a contact, the factor its channels' tolerances are tightened by: where the
+// error nearby (`margin` frames either side, Tuning::contact_margin_seconds) is over the bound, by
+// the same rule as joints; elsewhere none, so that keys go where the contact is missed. `fallback`:
+// 0 over the whole contact (the curves meet the data there).
+std::vector<double> contact_factors(const std::vector<double>& error, double bound, bool fallback,
+                                    int margin) {
+  const int n = static_cast<int>(error.size());
+  std::vector<double> factors(n, fallback ? 0.0 : 1.0);
+  for (int f = 0; f < n && !fallback; ++f) {
+    double near = 0;
+    for (int g = std::max(f - margin, 0); g <= std::min(f + margin, n - 1); ++g) {
+      near = std::max(near, error[g]);
+    }
+    if (near > bound) factors[f] = tightening(near, bound);
+  }
+  return factors;
+}
+
+// Tightens, over the frames of contact `span` only, the channels that move its joint by
+// `factors` (one per frame of the contact); marks their groups in `refit`.
+void tighten_contact(ClipFitState& state, const ContactSpan& span,
+                     const std::vector<double>& factors, const std::vector<int>& group_of,
+                     std::vector<unsigned char>& refit) {
   const int frames = state.result.target.frame_count;
   if (state.frame_scale.empty()) state.frame_scale.resize(state.result.target.channel_count());
   for (int c : channels_moving(state.result.target.skeleton, span.joint, false)) {
     std::vector<double>& scale = state.frame_scale[c];
     if (scale.empty()) scale.assign(frames, 1.0);
-    for (int f = std::max(span.first, 0); f <= std::min(span.last, frames - 1); ++f) {
-      scale[f] *= factor;
-    }
+    for (int f = span.first; f <= span.last; ++f) scale[f] *= factors[f - span.first];
     refit[group_of[c]] = 1;
   }
 }
 
-std::vector<std::vector<int>> spans_by_frame(const ClipFitState& state) {
+std::vector<std::vector<int>> spans_by_frame(const ClipFitState& state,
+                                             const std::vector<ContactSpan>& contacts) {
   std::vector<std::vector<int>> spans_at(state.result.target.frame_count);
-  const std::span<const ContactSpan> contacts = kept_contacts(state);
   for (std::size_t s = 0; s < contacts.size(); ++s) {
-    const int last = std::min(contacts[s].last, state.result.target.frame_count - 1);
-    for (int f = std::max(contacts[s].first, 0); f <= last; ++f) {
+    for (int f = contacts[s].first; f <= contacts[s].last; ++f) {
       spans_at[f].push_back(static_cast<int>(s));
     }
   }
@@ -143,7 +175,7 @@ std::vector<std::vector<int>> spans_by_frame(const ClipFitState& state) {
 }  // namespace
 
 void meet_world_bounds(ClipFitState& state) {
-  const std::span<const ContactSpan> contacts = kept_contacts(state);
+  const std::vector<ContactSpan> contacts = kept_contacts(state);
   const std::optional<double>& joint = state.settings.bounds.joint;
   if (!joint && contacts.empty()) return;
   ToleranceFit& result = state.result;
@@ -152,12 +184,15 @@ void meet_world_bounds(ClipFitState& state) {
   for (std::size_t g = 0; g < state.groups.size(); ++g) {
     for (int c : state.groups[g]) group_of[c] = static_cast<int>(g);
   }
-  const std::vector<std::vector<int>> spans_at = spans_by_frame(state);
+  const std::vector<std::vector<int>> spans_at = spans_by_frame(state, contacts);
   std::vector<int> misses(contacts.size(), 0);
+  const int margin = std::max(
+      kTuning.min_contact_margin,
+      static_cast<int>(std::lround(kTuning.contact_margin_seconds / result.target.frame_time)));
   // A contact missed kContactRounds times gets the curves on the data over its frames, after
   // which it holds whatever the other refits do: the rounds end.
   for (int round = 0;; ++round) {
-    const WorldErrors errors = measure(state, sample_keyed_clip(result.keyed), spans_at);
+    const WorldErrors errors = measure(state, sample_keyed_clip(result.keyed), contacts, spans_at);
     double worst = 0;
     for (std::size_t j = 0; j < errors.joint.size(); ++j) {
       worst = std::max({worst, errors.joint[j], errors.shell[j]});
@@ -172,8 +207,9 @@ void meet_world_bounds(ClipFitState& state) {
       // Past the last miss the curves are on the data: only rounding is left.
       if (errors.contact[s] <= contact_bound || misses[s] > kTuning.contact_rounds) continue;
       const bool last = ++misses[s] > kTuning.contact_rounds;
-      tighten_contact(state, contacts[s], last ? 0.0 : tightening(errors.contact[s], contact_bound),
-                      group_of, refit);
+      tighten_contact(state, contacts[s],
+                      contact_factors(errors.contact_at[s], contact_bound, last, margin), group_of,
+                      refit);
     }
     std::vector<int> which;
     for (std::size_t g = 0; g < refit.size(); ++g) {
