@@ -57,3 +57,10 @@ target_compile_definitions(keyfit_gap_filling PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT
 add_executable(keyfit_default_floors default_floors.cpp)
 target_link_libraries(keyfit_default_floors PRIVATE keyfit_core CLI11::CLI11 keyfit_warnings)
 target_compile_definitions(keyfit_default_floors PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")
+
+# The contacts benchmark: keys and contact errors with and without contact keeping, and the
+# shell distance against a joint tolerance alone (contacts.cpp).
+# Run: build/bench/keyfit_contacts [bvh folder]
+add_executable(keyfit_contacts contacts.cpp)
+target_link_libraries(keyfit_contacts PRIVATE keyfit_core keyfit_warnings)
+target_compile_definitions(keyfit_contacts PRIVATE KEYFIT_MOCAP_DIR="${KEYFIT_MOCAP_DIR}")

@@ -52,7 +52,9 @@ std::vector<ChannelTarget> targets_of(const ClipFitState& state, const std::vect
                        state.slope_prior[c],
                        state.noisy[c] != 0,
                        band_floor,
-                       {}});
+                       {},
+                       state.frame_scale.empty() ? std::span<const double>()
+                                                 : std::span<const double>(state.frame_scale[c])});
   }
   return targets;
 }

@@ -143,6 +143,7 @@ std::vector<ChannelTarget> targets_of(const Track& track) {
                        track.slope_prior[i],
                        track.noisy[i] != 0,
                        band_floor,
+                       {},
                        {}});
   }
   return targets;
