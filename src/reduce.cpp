@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fit/tolerance_fit.h"
+#include "key_budget.h"
 #include "keyfit/metrics.h"
 #include "keyfit/rotation.h"
 
@@ -199,6 +200,30 @@ void measure_joints(const Clip& fitted, Reduction& reduction) {
   }
 }
 
+// One reduction of a validated, unwrapped clip, measured.
+Result<Reduction> reduce_unwrapped(const Clip& unwrapped, const ReduceSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<Reduction> reduction = run_method(unwrapped, settings);
+  if (!reduction) return reduction;
+  reduction->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  reduction->settings = settings;
+  reduction->settings.paper.threads = settings.threads;
+
+  reduction->keyed.length_unit = unwrapped.length_unit;
+  const Clip fitted = sample_reduction(*reduction);
+  if (settings.forms.euler) {
+    measure_channels(fitted, *reduction);
+    measure_joints(fitted, *reduction);
+  }
+  measure_markers(fitted, *reduction);
+  if (reduction->quaternion) {
+    reduction->quaternion->keys.length_unit = unwrapped.length_unit;
+    measure_quaternions(reduction->target, *reduction->quaternion);
+  }
+  return reduction;
+}
+
 }  // namespace
 
 Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
@@ -209,27 +234,10 @@ Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
   }
   Clip unwrapped = clip;
   unwrap_rotations(unwrapped);
-
-  const auto start = std::chrono::steady_clock::now();
-  Result<Reduction> reduction = run_method(unwrapped, settings);
-  if (!reduction) return reduction;
-  reduction->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  reduction->settings = settings;
-  reduction->settings.paper.threads = settings.threads;
-
-  reduction->keyed.length_unit = clip.length_unit;
-  const Clip fitted = sample_reduction(*reduction);
-  if (settings.forms.euler) {
-    measure_channels(fitted, *reduction);
-    measure_joints(fitted, *reduction);
-  }
-  measure_markers(fitted, *reduction);
-  if (reduction->quaternion) {
-    reduction->quaternion->keys.length_unit = clip.length_unit;
-    measure_quaternions(reduction->target, *reduction->quaternion);
-  }
-  return reduction;
+  if (!settings.budget.active()) return reduce_unwrapped(unwrapped, settings);
+  return reduce_within_budget(settings, clip.frame_count, [&](const ReduceSettings& scaled) {
+    return reduce_unwrapped(unwrapped, scaled);
+  });
 }
 
 Clip sample_reduction(const Reduction& reduction) {

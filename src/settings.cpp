@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "fit/tuning.h"
 
 namespace keyfit {
 namespace {
@@ -86,6 +89,23 @@ Status GapFilling::validate() const {
   return check(within(*max_frames, 0, 1000000), "gaps.max_frames", "0 to 1000000", *max_frames);
 }
 
+double AutomaticTolerance::jitter_factor_at(int frames) const {
+  if (jitter_factor) return *jitter_factor;
+  return std::sqrt(2 * std::log(std::max(frames, 2))) + fit::kTuning.jitter_factor_margin;
+}
+
+long long KeyBudget::keys_for(long long samples) const {
+  if (max_keys) return *max_keys;
+  return static_cast<long long>(std::floor(share.value_or(1.0) * static_cast<double>(samples)));
+}
+
+Status KeyBudget::validate() const {
+  if (max_keys && share) return Error{"budget: give max_keys or share, not both"};
+  if (max_keys) return check(*max_keys >= 1, "budget.max_keys", "at least 1", *max_keys);
+  if (!share) return {};
+  return check(*share > 0 && *share <= 1, "budget.share", "above 0 and at most 1", *share);
+}
+
 Status AutomaticTolerance::validate() const {
   if (Status s = check_optional_positive(jitter_factor, "automatic.jitter_factor", "deviations");
       !s)
@@ -94,8 +114,11 @@ Status AutomaticTolerance::validate() const {
                        "a positive number of degrees", rotation_floor);
       !s)
     return s;
-  return check(positive(translation_floor), "automatic.translation_floor",
-               "a positive number of length units", translation_floor);
+  if (Status s = check(positive(translation_floor), "automatic.translation_floor",
+                       "a positive number of length units", translation_floor);
+      !s)
+    return s;
+  return check(positive(noise_scale), "automatic.noise_scale", "a positive number", noise_scale);
 }
 
 Status Prefilter::validate() const {
@@ -145,6 +168,10 @@ Status ReduceSettings::validate() const {
   if (Status s = prefilter.validate(); !s) return s;
   if (Status s = gaps.validate(); !s) return s;
   if (Status s = contacts.validate(); !s) return s;
+  if (Status s = budget.validate(); !s) return s;
+  if (budget.active() && method == Method::paper) {
+    return Error{"budget needs the default method: the paper's has no tolerance to scale"};
+  }
   if (Status s = validate_paper_options(paper); !s) return s;
   if (!forms.euler && !forms.quaternion) {
     return Error{"forms must ask for Euler keys, quaternion keys or both"};

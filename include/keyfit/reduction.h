@@ -99,6 +99,14 @@ struct ContactFigures {
   int max_error_frame = 0;
 };
 
+// A key budget's search (KeyBudget): the budget in keys and the common scale of every
+// tolerance that met it with the least error.
+struct BudgetFigures {
+  long long max_keys = 0;
+  double tolerance_scale = 1.0;
+  int fits = 0;  // reductions tried, at most 16
+};
+
 struct Reduction {
   KeyedClip keyed;  // the Euler keys (KeyForms::euler); no channels when not asked
   std::optional<QuaternionReduction> quaternion;  // when KeyForms::quaternion
@@ -116,6 +124,8 @@ struct Reduction {
   double max_joint_error = 0.0;  // the largest of joints[].max
   // When the skeleton has contact joints (by name or ContactDetection::joints).
   std::optional<ContactFigures> contacts;
+  // With a key budget (ReduceSettings::budget).
+  std::optional<BudgetFigures> budget;
   // The paper's method.
   int initial_keys = 0;
   double mean_iterations = 0.0;

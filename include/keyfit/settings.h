@@ -67,7 +67,14 @@ struct AutomaticTolerance {
   // smoothed estimate. Degrees, > 0, default 0.05; length units, > 0, default 0.01.
   double rotation_floor = 0.05;
   double translation_floor = 0.01;
+  // With every tolerance automatic, keys and holds are model selection against the noise
+  // (kept where they explain more than the noise); this scales the noise they are weighed
+  // against, > 0, default 1. A key budget scales it with the tolerances, so that a loose
+  // budget is not held to the keys the noise alone would justify.
+  double noise_scale = 1.0;
 
+  // The jitter factor used for a clip of `frames` frames: jitter_factor, or the default.
+  double jitter_factor_at(int frames) const;
   Status validate() const;
 };
 
@@ -110,6 +117,25 @@ struct KeyForms {
   bool quaternion = false;
 };
 
+// A key budget for the default method: the least error within that many keys, found by
+// scaling every tolerance together (the channel, joint and marker bounds, given or automatic;
+// not the contact tolerance). Keys are counted as the summary counts them: the Euler keys and
+// the markers' (the quaternion keys and the markers' when only those are fitted). At most one
+// of the two is set; neither (default): no budget.
+struct KeyBudget {
+  // At most this many keys, >= 1. A budget below the fewest keys the clip can have (every
+  // channel's first and last key, the holds and contacts) is an error naming that count.
+  std::optional<int> max_keys;
+  // At most this share of the samples (channels x frames, and the markers' seen frames) as
+  // keys, > 0 and <= 1.
+  std::optional<double> share;
+
+  bool active() const { return max_keys || share; }
+  // The budget for `samples` samples: max_keys, or the share of them rounded down.
+  long long keys_for(long long samples) const;
+  Status validate() const;
+};
+
 struct ReduceSettings {
   Method method = Method::tolerance;  // Default: the default method.
   // The default method's settings.
@@ -125,6 +151,7 @@ struct ReduceSettings {
   int threads = 0;
   KeyForms forms;  // At least one.
   GapFilling gaps;
+  KeyBudget budget;  // Default: none.
   // Ground contacts (contacts.h): found in the target and kept by the default method.
   ContactSettings contacts;
   // Called with the share of the fit done, 0 to 1, for a progress display: by the paper's

@@ -104,7 +104,7 @@ SelectionOptions selection_options(const Clip& target, const ReduceSettings& opt
   const bool automatic_rotation = !options.bounds.rotation && !options.bounds.joint;
   const bool automatic_translation = !options.bounds.translation && !options.bounds.joint;
   if (automatic_rotation && automatic_translation) {
-    selection.key_penalty = kTuning.key_penalty;
+    selection.key_penalty = kTuning.key_penalty * noise_penalty_scale(options.automatic);
     selection.estimate_band = kTuning.estimate_band;
   }
   return selection;

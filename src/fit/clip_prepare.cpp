@@ -104,8 +104,7 @@ void set_tolerances(ClipFitState& state) {
   state.tolerance.resize(channels);
   state.noisy.assign(channels, 0);
   state.slope_prior.resize(channels);
-  const double automatic = options.automatic.jitter_factor.value_or(
-      std::sqrt(2 * std::log(std::max(target.frame_count, 2))) + kTuning.jitter_factor_margin);
+  const double automatic = options.automatic.jitter_factor_at(target.frame_count);
   state.jitter_factor = automatic;
   const Kernel slope_kernel = derivative_kernel(gaussian_kernel(2.0));
   for (int c = 0; c < channels; ++c) {

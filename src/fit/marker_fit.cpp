@@ -232,7 +232,8 @@ SelectionOptions marker_selection(const ClipFitState& state) {
   SelectionOptions selection = selection_options(state.result.target, state.settings);
   selection.weighted = false;  // shared slopes per axis: handles at a third
   const bool automatic = !state.settings.bounds.marker;
-  selection.key_penalty = automatic ? kTuning.key_penalty : 0.0;
+  selection.key_penalty =
+      automatic ? kTuning.key_penalty * noise_penalty_scale(state.settings.automatic) : 0.0;
   selection.estimate_band = automatic ? kTuning.estimate_band : 0.0;
   return selection;
 }

@@ -49,6 +49,12 @@ void set_tolerances(ClipFitState& state);
 // with an automatic tolerance of every kind, keys and holds by model selection against noise.
 SelectionOptions selection_options(const Clip& target, const ReduceSettings& options);
 
+// A key penalty is in noise variances: it grows with the square of AutomaticTolerance's
+// noise_scale.
+inline double noise_penalty_scale(const AutomaticTolerance& automatic) {
+  return automatic.noise_scale * automatic.noise_scale;
+}
+
 // The reach of each joint (clip_prepare.cpp): the largest rest-pose distance to any joint
 // below it. A rotation error of e radians at the joint moves those joints by up to e times it.
 std::vector<double> joint_reach(const Skeleton& skeleton);

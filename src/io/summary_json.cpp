@@ -161,6 +161,16 @@ Json markers_json(const Reduction& reduction) {
           {"totals", kind_json(reduction.marker)}};
 }
 
+// The key budget asked (max_keys or share), the keys it allowed and the scale that met it.
+Json budget_json(const Reduction& reduction) {
+  const KeyBudget& asked = reduction.settings.budget;
+  return {{"max_keys", asked.max_keys ? Json(*asked.max_keys) : Json(nullptr)},
+          {"share", optional_number(asked.share)},
+          {"allowed_keys", reduction.budget->max_keys},
+          {"tolerance_scale", reduction.budget->tolerance_scale},
+          {"fits", reduction.budget->fits}};
+}
+
 }  // namespace
 
 std::string format(const Reduction& reduction, std::string_view input,
@@ -198,6 +208,7 @@ std::string format(const Reduction& reduction, std::string_view input,
   if (reduction.quaternion)
     document["quaternion"] = quaternion_json(skeleton, *reduction.quaternion);
   if (!reduction.markers.empty()) document["markers"] = markers_json(reduction);
+  if (reduction.budget) document["budget"] = budget_json(reduction);
   // A name that is not UTF-8 (a Latin-1 file) gets U+FFFD rather than failing the run.
   return document.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <set>
 
@@ -166,11 +167,17 @@ void print_marker_summary(const Reduction& reduction) {
              filled, reduction.settings.gaps.max_frames_at(reduction.target.frame_time));
 }
 
+void print_budget(const BudgetFigures& budget) {
+  fmt::print("key budget:    {} keys, met with every tolerance x{:.4g} ({} fits)\n",
+             budget.max_keys, budget.tolerance_scale, budget.fits);
+}
+
 // The printed view of the reduction's figures.
 void print_summary(const Reduction& reduction, bool quiet) {
   if (reduction.target.channel_count() == 0) {
     if (!quiet) print_marker_table(reduction);
     print_marker_summary(reduction);
+    if (reduction.budget) print_budget(*reduction.budget);
     fmt::print("time:          {:.3f} s\n", reduction.seconds);
     return;
   }
@@ -178,6 +185,7 @@ void print_summary(const Reduction& reduction, bool quiet) {
     fmt::print("channels:      {} ({} frames)\n", reduction.target.channel_count(),
                reduction.target.frame_count);
     if (reduction.quaternion) print_quaternion_summary(*reduction.quaternion);
+    if (reduction.budget) print_budget(*reduction.budget);
     fmt::print("time:          {:.3f} s\n", reduction.seconds);
     return;
   }
@@ -210,6 +218,7 @@ void print_summary(const Reduction& reduction, bool quiet) {
     }
   }
   if (reduction.quaternion) print_quaternion_summary(*reduction.quaternion);
+  if (reduction.budget) print_budget(*reduction.budget);
   fmt::print("time:          {:.3f} s\n", reduction.seconds);
 }
 
@@ -491,6 +500,25 @@ Command add_reduce_command(CLI::App& app) {
                    "frame it was seen, in length units [automatic: from each axis's jitter, as "
                    "for translations]")
       ->check(positive);
+  CLI::Option* max_keys =
+      fitting
+          ->add_option("--max-keys", settings.budget.max_keys,
+                       "Key budget: the least error within this many keys (as the summary counts "
+                       "them), every tolerance scaled together to meet it")
+          ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+  fitting
+      ->add_option("--key-share", settings.budget.share,
+                   "Key budget as a share of the samples (0.05 = 5%), above 0 and at most 1")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double value = 0;
+            if (!CLI::detail::lexical_cast(text, value) || !(value > 0 && value <= 1)) {
+              return "expected a share above 0 and at most 1, got " + text;
+            }
+            return {};
+          },
+          "SHARE"))
+      ->excludes(max_keys);
   fitting
       ->add_option("--max-gap", settings.gaps.max_frames,
                    "Bridge marker gaps of at most this many frames with the fitted curve "
