@@ -144,7 +144,7 @@ TEST(KeyBudget, BelowTheFewestKeysIsAnErrorNamingThem) {
 TEST(KeyBudgetCli, ReportsTheScaleInTheSummaryAndItsJson) {
   const std::filesystem::path dir = testing::scratch_dir();
   const std::string input = (dir / "budget_walk.bvh").string();
-  ASSERT_EQ(testing::run_keyfit({"sample", "-o", input, "--duration", "1.5"}).exit_code, 0);
+  ASSERT_EQ(testing::run_keyfit({"sample", input, "--duration", "1.5"}).exit_code, 0);
   const std::string summary = (dir / "budget_summary.json").string();
   const testing::RunResult run =
       testing::run_keyfit({"reduce", input, "-o", (dir / "budget_keys.json").string(),
@@ -162,7 +162,7 @@ TEST(KeyBudgetCli, ReportsTheScaleInTheSummaryAndItsJson) {
 TEST(KeyBudgetCli, RefusesBadBudgetsWithoutOutput) {
   const std::filesystem::path dir = testing::scratch_dir();
   const std::string input = (dir / "budget_bad.bvh").string();
-  ASSERT_EQ(testing::run_keyfit({"sample", "-o", input, "--duration", "1"}).exit_code, 0);
+  ASSERT_EQ(testing::run_keyfit({"sample", input, "--duration", "1"}).exit_code, 0);
   const std::filesystem::path output = dir / "budget_bad_keys.json";
   for (const std::vector<std::string>& extra :
        std::vector<std::vector<std::string>>{{"--key-share", "0"},
