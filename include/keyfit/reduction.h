@@ -132,7 +132,8 @@ struct Reduction {
   int max_iterations = 0;
   // The default method with Prefilter::despike.
   int despiked = 0;
-  double seconds = 0.0;  // wall time of the fit, without reading and measuring
+  // Wall time of the fit (of every fit of a key budget), without reading and measuring.
+  double seconds = 0.0;
 };
 
 }  // namespace keyfit
