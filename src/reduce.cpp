@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fit/tolerance_fit.h"
+#include "key_budget.h"
 #include "keyfit/metrics.h"
 #include "keyfit/rotation.h"
 #include "reduce_contacts.h"
@@ -202,6 +203,37 @@ void measure_joints(const Clip& fitted, Reduction& reduction) {
   }
 }
 
+// One reduction of a validated, unwrapped clip, measured; `contacts` found in it beforehand
+// (once, whatever a key budget scales).
+Result<Reduction> reduce_unwrapped(const Clip& unwrapped, const ReduceSettings& settings,
+                                   const std::optional<ContactPlan>& contacts) {
+  ReduceSettings fitting = settings;
+  if (contacts && settings.contacts.keep) fitting.contacts.spans = contacts->spans;
+  const auto start = std::chrono::steady_clock::now();
+  Result<Reduction> reduction = run_method(unwrapped, fitting);
+  if (!reduction) return reduction;
+  reduction->seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  reduction->settings = settings;
+  reduction->settings.paper.threads = settings.threads;
+
+  reduction->keyed.length_unit = unwrapped.length_unit;
+  const Clip fitted = sample_reduction(*reduction);
+  if (settings.forms.euler) {
+    measure_channels(fitted, *reduction);
+    measure_joints(fitted, *reduction);
+  }
+  measure_markers(fitted, *reduction);
+  if (reduction->quaternion) {
+    reduction->quaternion->keys.length_unit = unwrapped.length_unit;
+    measure_quaternions(reduction->target, *reduction->quaternion);
+  }
+  if (contacts) {
+    reduction->contacts = measure_contacts(reduction->target, fitted, *contacts, settings);
+  }
+  return reduction;
+}
+
 }  // namespace
 
 Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
@@ -217,32 +249,10 @@ Result<Reduction> reduce(const Clip& clip, const ReduceSettings& settings) {
   // inside the method, and its filtering moves joints by far less than the thresholds.
   Result<std::optional<ContactPlan>> contacts = plan_contacts(unwrapped, settings.contacts);
   if (!contacts) return contacts.error();
-  ReduceSettings fitting = settings;
-  if (*contacts && settings.contacts.keep) fitting.contacts.spans = (*contacts)->spans;
-
-  const auto start = std::chrono::steady_clock::now();
-  Result<Reduction> reduction = run_method(unwrapped, fitting);
-  if (!reduction) return reduction;
-  reduction->seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  reduction->settings = settings;
-  reduction->settings.paper.threads = settings.threads;
-
-  reduction->keyed.length_unit = clip.length_unit;
-  const Clip fitted = sample_reduction(*reduction);
-  if (settings.forms.euler) {
-    measure_channels(fitted, *reduction);
-    measure_joints(fitted, *reduction);
-  }
-  measure_markers(fitted, *reduction);
-  if (reduction->quaternion) {
-    reduction->quaternion->keys.length_unit = clip.length_unit;
-    measure_quaternions(reduction->target, *reduction->quaternion);
-  }
-  if (*contacts) {
-    reduction->contacts = measure_contacts(reduction->target, fitted, **contacts, settings);
-  }
-  return reduction;
+  if (!settings.budget.active()) return reduce_unwrapped(unwrapped, settings, *contacts);
+  return reduce_within_budget(settings, clip.frame_count, [&](const ReduceSettings& scaled) {
+    return reduce_unwrapped(unwrapped, scaled, *contacts);
+  });
 }
 
 Clip sample_reduction(const Reduction& reduction) {

@@ -104,6 +104,14 @@ struct ContactFigures {
   int max_error_frame = 0;
 };
 
+// A key budget's search (KeyBudget): the budget in keys and the common scale of every
+// tolerance that met it with the least error.
+struct BudgetFigures {
+  long long max_keys = 0;
+  double tolerance_scale = 1.0;
+  int fits = 0;  // reductions tried, at most 16
+};
+
 struct Reduction {
   KeyedClip keyed;  // the Euler keys (KeyForms::euler); no channels when not asked
   std::optional<QuaternionReduction> quaternion;  // when KeyForms::quaternion
@@ -121,13 +129,16 @@ struct Reduction {
   double max_joint_error = 0.0;  // the largest of joints[].max
   // When the skeleton has contact joints (by name or ContactDetection::joints).
   std::optional<ContactFigures> contacts;
+  // With a key budget (ReduceSettings::budget).
+  std::optional<BudgetFigures> budget;
   // The paper's method.
   int initial_keys = 0;
   double mean_iterations = 0.0;
   int max_iterations = 0;
   // The default method with Prefilter::despike.
   int despiked = 0;
-  double seconds = 0.0;  // wall time of the fit, without reading and measuring
+  // Wall time of the fit (of every fit of a key budget), without reading and measuring.
+  double seconds = 0.0;
 };
 
 }  // namespace keyfit

@@ -133,8 +133,7 @@ void set_tolerances(ClipFitState& state) {
   state.noisy.assign(channels, 0);
   state.origin.assign(channels, {});
   state.slope_prior.resize(channels);
-  const double automatic = options.automatic.jitter_factor.value_or(
-      std::sqrt(2 * std::log(std::max(target.frame_count, 2))) + kTuning.jitter_factor_margin);
+  const double automatic = options.automatic.jitter_factor_at(target.frame_count);
   state.jitter_factor = automatic;
   state.rotation_floor = options.automatic.rotation_floor;
   state.translation_floor = options.automatic.translation_floor_for(body_size(target.skeleton));
