@@ -208,7 +208,10 @@ void measure_joints(const Clip& fitted, Reduction& reduction) {
 Result<Reduction> reduce_unwrapped(const Clip& unwrapped, const ReduceSettings& settings,
                                    const std::optional<ContactPlan>& contacts) {
   ReduceSettings fitting = settings;
-  if (contacts && settings.contacts.keep) fitting.contacts.spans = contacts->spans;
+  if (contacts && settings.contacts.keep) {
+    fitting.contacts.spans = contacts->spans;
+    fitting.contacts.tolerance = contacts->tolerance;
+  }
   const auto start = std::chrono::steady_clock::now();
   Result<Reduction> reduction = run_method(unwrapped, fitting);
   if (!reduction) return reduction;

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
+#include "keyfit/fit/signal.h"
 #include "keyfit/kinematics.h"
 
 namespace keyfit {
@@ -19,6 +22,36 @@ Status check_spans(const Clip& clip, const std::vector<ContactSpan>& spans) {
     }
   }
   return {};
+}
+
+// The largest world-space jitter (the three axes' deviations together) of the joints in `spans`.
+double contact_jitter(const Clip& clip, const std::vector<ContactSpan>& spans) {
+  std::vector<int> joints;
+  for (const ContactSpan& span : spans) joints.push_back(span.joint);
+  std::sort(joints.begin(), joints.end());
+  joints.erase(std::unique(joints.begin(), joints.end()), joints.end());
+  std::vector<std::array<std::vector<double>, 3>> paths(joints.size());
+  std::vector<Eigen::Vector3d> world;
+  for (int f = 0; f < clip.frame_count; ++f) {
+    joint_positions(clip, f, world);
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      for (int axis = 0; axis < 3; ++axis) paths[i][axis].push_back(world[joints[i]][axis]);
+    }
+  }
+  double worst = 0;
+  for (const auto& path : paths) {
+    double squares = 0;
+    for (const std::vector<double>& axis : path) squares += std::pow(estimate_jitter(axis), 2);
+    worst = std::max(worst, std::sqrt(squares));
+  }
+  return worst;
+}
+
+double contact_tolerance(const Clip& clip, const ContactSettings& settings,
+                         const std::vector<ContactSpan>& spans) {
+  if (settings.tolerance) return *settings.tolerance;
+  const double factor = std::sqrt(2 * std::log(std::max(clip.frame_count, 2))) + 0.5;
+  return std::max(settings.tolerance_for(clip.skeleton), factor * contact_jitter(clip, spans));
 }
 
 }  // namespace
@@ -42,6 +75,7 @@ Result<std::optional<ContactPlan>> plan_contacts(const Clip& clip,
     if (!found) return found.error();
     plan.spans = std::move(*found);
   }
+  plan.tolerance = contact_tolerance(clip, settings, plan.spans);
   return std::optional<ContactPlan>{std::move(plan)};
 }
 
@@ -51,7 +85,7 @@ ContactFigures measure_contacts(const Clip& target, const Clip& fitted, const Co
   figures.spans = plan.spans;
   figures.up_axis = plan.up_axis;
   figures.kept = settings.contacts.keep && settings.method == Method::tolerance;
-  figures.tolerance = settings.contacts.tolerance_for(target.skeleton);
+  figures.tolerance = plan.tolerance;
   figures.input = foot_skating(target, plan.spans, plan.up_axis);
   // Without Euler keys (glTF outputs only) the curves have no samples to measure.
   if (!settings.forms.euler || fitted.samples.size() != target.samples.size() ||

@@ -14,6 +14,10 @@ namespace keyfit {
 struct ContactPlan {
   std::vector<ContactSpan> spans;
   int up_axis = 1;
+  // ContactSettings::tolerance when given; else its default for the body, or where the contact
+  // joints' own world-space jitter is larger, the automatic tolerance's multiple of it
+  // (contact_tolerance), so that the curves are not made to follow noise.
+  double tolerance = 0.0;
 };
 
 // The contacts of `clip`: settings.spans when given (checked against the clip), else those

@@ -170,7 +170,16 @@ TEST(ContactKeep, AutomaticAndTightTolerances) {
     if (tolerance > 0) settings.contacts.tolerance = tolerance;  // 0.1 mm
     const Result<Reduction> kept = reduce(clip, settings);
     ASSERT_TRUE(kept);
-    EXPECT_LE(contact_error(*kept, spans), settings.contacts.tolerance_for(clip.skeleton));
+    ASSERT_TRUE(kept->contacts);
+    // Unset, the tolerance is the body's default or, on this noisy sample, the contact joints'
+    // jitter bound; given, exactly that.
+    const double held = kept->contacts->tolerance;
+    if (tolerance > 0) {
+      EXPECT_EQ(held, tolerance);
+    } else {
+      EXPECT_GE(held, settings.contacts.tolerance_for(clip.skeleton));
+    }
+    EXPECT_LE(contact_error(*kept, spans), held * (1 + 1e-9));
   }
 }
 

@@ -50,7 +50,10 @@ TEST(ReduceContacts, FindsMeasuresAndHandsOverTheContacts) {
   EXPECT_FALSE(contacts.spans.empty());
   EXPECT_EQ(contacts.up_axis, 1);
   EXPECT_TRUE(contacts.kept);
-  EXPECT_DOUBLE_EQ(contacts.tolerance, 0.0025 * body_size(clip.skeleton));
+  // The sample's jitter (0.25 deg a channel) moves its feet by more than 0.0025 body sizes: the
+  // tolerance is then the jitter bound, above that default.
+  EXPECT_GT(contacts.tolerance, 0.0025 * body_size(clip.skeleton));
+  EXPECT_LT(contacts.tolerance, 0.05 * body_size(clip.skeleton));
   ASSERT_EQ(contacts.input.size(), 4u);  // both feet and both toe joints
   ASSERT_EQ(contacts.output.size(), 4u);
   expect_same(contacts.input, foot_skating(reduction->target, contacts.spans, 1));

@@ -46,6 +46,7 @@ TEST(JointBounds, RuleTightensExactlyTheMatchedChannels) {
   const Clip clip = short_sample();
   ReduceSettings base;
   base.bounds.rotation = 1.0;
+  base.contacts.keep = false;  // contact keeping would tighten the legs above the feet too
   ReduceSettings feet = base;
   feet.joint_bounds.push_back(rule("*foot"));
   feet.joint_bounds.back().bounds.rotation = 0.25;
@@ -259,6 +260,7 @@ TEST(JointBounds, FeetAndToesOfARealCapture) {
   ASSERT_TRUE(clip.ok()) << clip.error().message;
   ReduceSettings base;
   base.bounds.rotation = 1.0;
+  base.contacts.keep = false;  // contact keeping would tighten the legs above the feet too
   ReduceSettings feet = base;
   feet.joint_bounds = {rule("*Foot*"), rule("*Toe*")};
   feet.joint_bounds[0].bounds.rotation = 0.25;

@@ -18,8 +18,15 @@ Clip walk() {
   return make_sample_clip(options);
 }
 
-ReduceSettings with_share(double share, KeySharing keys = KeySharing::channel) {
+// Without contact keeping, whose keys no scale removes (a test below keeps them).
+ReduceSettings without_contacts() {
   ReduceSettings settings;
+  settings.contacts.keep = false;
+  return settings;
+}
+
+ReduceSettings with_share(double share, KeySharing keys = KeySharing::channel) {
+  ReduceSettings settings = without_contacts();
   settings.keys = keys;
   settings.budget.share = share;
   return settings;
@@ -52,7 +59,7 @@ TEST(KeyBudget, MetOnTheSampleInEveryKeyMode) {
   for (KeySharing keys : {KeySharing::channel, KeySharing::joint, KeySharing::pose}) {
     SCOPED_TRACE(std::string(key_sharing_name(keys)));
     expect_budget_met(clip, with_share(0.05, keys));
-    ReduceSettings settings;
+    ReduceSettings settings = without_contacts();
     settings.keys = keys;
     settings.budget.max_keys = 2000;
     expect_budget_met(clip, settings);
@@ -97,6 +104,22 @@ TEST(KeyBudget, IsDeterministic) {
   }
 }
 
+// Contacts still hold within a budget: their tolerance is not scaled.
+TEST(KeyBudget, ContactsStillHold) {
+  const Clip clip = walk();
+  const Result<Reduction> plain = reduce(clip, ReduceSettings{});
+  ASSERT_TRUE(plain) << plain.error().message;
+  ReduceSettings settings;
+  settings.budget.max_keys = plain->total.keys * 9 / 10;
+  const Result<Reduction> done = reduce(clip, settings);
+  ASSERT_TRUE(done) << done.error().message;
+  ASSERT_TRUE(done->budget && done->contacts);
+  EXPECT_LE(done->total.keys, done->budget->max_keys);
+  EXPECT_GT(done->budget->tolerance_scale, 1.0);
+  ASSERT_FALSE(done->contacts->spans.empty());
+  EXPECT_LE(done->contacts->max_error, done->contacts->tolerance * (1 + 1e-9));
+}
+
 TEST(KeyBudget, CountsQuaternionKeysWhenOnlyThoseAreFitted) {
   ReduceSettings settings = with_share(0.05);
   settings.forms = {false, true};
@@ -128,7 +151,7 @@ TEST(KeyBudget, BadValuesAreRefusedByName) {
 }
 
 TEST(KeyBudget, BelowTheFewestKeysIsAnErrorNamingThem) {
-  ReduceSettings settings;
+  ReduceSettings settings = without_contacts();
   settings.keys = KeySharing::pose;
   settings.budget.max_keys = 10;
   const Clip clip = walk();
@@ -148,7 +171,7 @@ TEST(KeyBudgetCli, ReportsTheScaleInTheSummaryAndItsJson) {
   const std::string summary = (dir / "budget_summary.json").string();
   const testing::RunResult run =
       testing::run_keyfit({"reduce", input, "-o", (dir / "budget_keys.json").string(),
-                           "--key-share", "0.05", "--summary", summary, "-q"});
+                           "--key-share", "0.05", "--no-contacts", "--summary", summary, "-q"});
   ASSERT_EQ(run.exit_code, 0) << testing::describe(run);
   EXPECT_NE(run.out.find("key budget:"), std::string::npos) << run.out;
   const nlohmann::json json = nlohmann::json::parse(testing::read_file(summary));

@@ -86,7 +86,10 @@ struct ContactSettings {
   // Keep contacts: every contact joint's world position from the curves within `tolerance` of
   // the data's at every frame of its contacts. Default on; the program's --no-contacts.
   bool keep = true;
-  // In length units, > 0. Unset (default): 0.0025 body sizes (4.4 mm for a 175 cm body).
+  // In length units, > 0. Unset (default): 0.0025 body sizes (4.4 mm for a 175 cm body)
+  // (tolerance_for), or where larger, reduce() takes the automatic tolerance's multiple of the
+  // contact joints' world-space jitter (sqrt(2 ln N) + 0.5 deviations), so that on noisy data
+  // the curves are not made to follow the noise.
   std::optional<double> tolerance;
   ContactDetection detection;
   // Given: these contacts instead of those detected (a contacts file, a tool's own).

@@ -97,8 +97,9 @@ struct AutomaticTolerance {
   double translation_floor_for(double size) const;
   // With every tolerance automatic, keys and holds are model selection against the noise
   // (kept where they explain more than the noise); this scales the noise they are weighed
-  // against, > 0, default 1. A key budget scales it with the tolerances, so that a loose
-  // budget is not held to the keys the noise alone would justify.
+  // against, and the narrowest band of the estimate refinement (docs/default-method.md), > 0,
+  // default 1. A key budget scales it with the tolerances, so that a loose budget is not held
+  // to the keys the noise alone would justify.
   double noise_scale = 1.0;
 
   // The jitter factor used for a clip of `frames` frames: jitter_factor, or the default.

@@ -55,6 +55,9 @@ struct SelectionOptions {
   // (noise x sqrt(dof / frames)), never closer than the channel's band_floor, always within
   // the tolerance of the data. 0 = off. Default 0.
   double estimate_band = 0.0;
+  // The band floors (Tuning::band_floor_rotation, band_floor_translation) are multiplied by
+  // this: AutomaticTolerance::noise_scale, which a key budget raises with the tolerances.
+  double band_floor_scale = 1.0;
 };
 
 }  // namespace keyfit::fit

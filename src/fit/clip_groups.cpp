@@ -43,9 +43,10 @@ std::vector<ChannelTarget> targets_of(const ClipFitState& state, const std::vect
   const Clip& target = state.result.target;
   std::vector<ChannelTarget> targets;
   for (int c : group) {
-    const double band_floor = target.channel_kind(c) == ChannelKind::rotation
-                                  ? kTuning.band_floor_rotation
-                                  : kTuning.band_floor_translation;
+    const double band_floor =
+        state.selection.band_floor_scale * (target.channel_kind(c) == ChannelKind::rotation
+                                                ? kTuning.band_floor_rotation
+                                                : kTuning.band_floor_translation);
     targets.push_back({target.channel(c),
                        state.tolerance[c],
                        state.result.channels[c].jitter,
@@ -93,6 +94,7 @@ void find_joint_still_regions(ClipFitState& state) {
 SelectionOptions selection_options(const Clip& target, const ReduceSettings& options) {
   SelectionOptions selection;
   selection.weighted = options.curve == CurveModel::weighted;
+  selection.band_floor_scale = options.automatic.noise_scale;
   const double frame_time = target.frame_time;
   selection.min_hold_frames = std::max(
       kTuning.min_hold_frames, static_cast<int>(std::lround(kTuning.hold_seconds / frame_time)));

@@ -109,7 +109,7 @@ std::vector<MarkerKey> fit_run(const Marker& marker, const Run& run,
                        marker.jitter[axis],
                        priors[axis],
                        marker.noisy[axis] != 0,
-                       kTuning.band_floor_translation,
+                       selection.band_floor_scale * kTuning.band_floor_translation,
                        {},
                        {}});
   }

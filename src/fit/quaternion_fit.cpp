@@ -132,9 +132,10 @@ Track translation_track_of(const ClipFitState& state, int j) {
   return track;
 }
 
-std::vector<ChannelTarget> targets_of(const Track& track) {
-  const double band_floor = track.rotation ? kTuning.band_floor_rotation * kRadiansPerDegree / 2
-                                           : kTuning.band_floor_translation;
+std::vector<ChannelTarget> targets_of(const Track& track, const SelectionOptions& selection) {
+  const double band_floor = selection.band_floor_scale *
+                            (track.rotation ? kTuning.band_floor_rotation * kRadiansPerDegree / 2
+                                            : kTuning.band_floor_translation);
   std::vector<ChannelTarget> targets;
   for (std::size_t i = 0; i < track.data.size(); ++i) {
     targets.push_back({track.data[i],
@@ -153,7 +154,7 @@ void refit(State& state, const std::vector<int>& which) {
   const int frames = state.clip.result.target.frame_count;
   parallel_for(static_cast<int>(which.size()), state.clip.settings.threads, [&](int i) {
     Track& track = state.tracks[which[i]];
-    track.fit = fit_group(targets_of(track), frames, state.selection);
+    track.fit = fit_group(targets_of(track, state.selection), frames, state.selection);
   });
 }
 
