@@ -1,13 +1,12 @@
 // The contacts benchmark: on every shared BVH, keys without and with contact keeping at 0.5 and
 // 1.0 degrees (0.5 and 1.0 units), the largest contact error and the time; and a joint
 // tolerance with and without a shell distance: keys and the largest end-joint rotation error.
-// The contacts are found here by a simple slow-and-low rule (feet and toes slower than 0.1 body
-// sizes a second over 0.1 s within 0.05 body sizes of their lowest height, y up, for 6 frames or
-// more). Run: build/bench/keyfit_contacts [mocap bvh folder]
+// The contacts are keyfit's own (detect_contacts, default settings), the skating summed over
+// the contact joints: of the input, of the curves without and with keeping.
+// Run: build/bench/keyfit_contacts [mocap bvh folder]
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -21,40 +20,12 @@ namespace {
 
 using namespace keyfit;
 
-bool is_foot(std::string name) {
-  std::transform(name.begin(), name.end(), name.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return name.find("foot") != std::string::npos || name.find("toe") != std::string::npos;
-}
-
-std::vector<ContactSpan> slow_and_low(const Clip& clip) {
-  const double body = body_size(clip.skeleton);
-  std::vector<std::vector<Eigen::Vector3d>> world(clip.frame_count);
-  for (int f = 0; f < clip.frame_count; ++f) joint_positions(clip, f, world[f]);
-  std::vector<ContactSpan> spans;
-  for (std::size_t j = 0; j < clip.skeleton.joints.size(); ++j) {
-    if (!is_foot(clip.skeleton.joints[j].name)) continue;
-    double lowest = 1e300;
-    for (const auto& frame : world) lowest = std::min(lowest, frame[j].y());
-    int first = -1;
-    for (int f = 0; f <= clip.frame_count; ++f) {
-      bool in = false;
-      if (f < clip.frame_count) {
-        const int half = std::max(1, static_cast<int>(std::lround(0.05 / clip.frame_time)));
-        const int a = std::max(f - half, 0);
-        const int b = std::min(f + half, clip.frame_count - 1);
-        const double speed =
-            (world[b][j] - world[a][j]).norm() / (std::max(b - a, 1) * clip.frame_time);
-        in = speed < 0.1 * body && world[f][j].y() < lowest + 0.05 * body;
-      }
-      if (in && first < 0) first = f;
-      if (!in && first >= 0) {
-        if (f - first >= 6) spans.push_back({static_cast<int>(j), first, f - 1});
-        first = -1;
-      }
-    }
-  }
-  return spans;
+// The skating summed over the contact joints (input or curves), 0 without contacts.
+double skating(const std::optional<ContactFigures>& contacts, bool output) {
+  double sum = 0;
+  if (!contacts) return sum;
+  for (const Skating& joint : output ? contacts->output : contacts->input) sum += joint.distance;
+  return sum;
 }
 
 double contact_error(const Reduction& reduction, const std::vector<ContactSpan>& spans) {
@@ -125,14 +96,14 @@ int main(int argc, char** argv) {
     if (entry.path().extension() == ".bvh") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  fmt::print("{:<42} {:>4} {:>5} {:>7} {:>7} {:>6} {:>8} {:>8} {:>6} {:>6}\n", "file", "deg",
-             "spans", "keys", "+cont", "+%", "err", "tol", "s", "+s");
+  fmt::print("{:<42} {:>4} {:>5} {:>7} {:>7} {:>6} {:>8} {:>8} {:>6} {:>6} {:>8} {:>8} {:>8}\n",
+             "file", "deg", "spans", "keys", "+cont", "+%", "err", "tol", "s", "+s", "skate in",
+             "skate", "+cont");
   std::vector<std::pair<std::string, Clip>> clips;
   int sums[2][2] = {{0, 0}, {0, 0}};
   for (const auto& path : files) {
     Result<Clip> clip = read_clip(path);
     if (!clip) continue;
-    const std::vector<ContactSpan> spans = slow_and_low(*clip);
     for (int t = 0; t < 2; ++t) {
       const double degrees = t == 0 ? 0.5 : 1.0;
       ReduceSettings settings;
@@ -141,17 +112,22 @@ int main(int argc, char** argv) {
       settings.contacts.keep = false;
       const Timed free = timed_reduce(*clip, settings);
       settings.contacts.keep = true;
-      settings.contacts.spans = spans;
       const Timed kept = timed_reduce(*clip, settings);
+      const std::optional<ContactFigures>& contacts = kept.reduction.contacts;
+      const std::vector<ContactSpan> spans =
+          contacts ? contacts->spans : std::vector<ContactSpan>{};
       sums[t][0] += free.reduction.total.keys;
       sums[t][1] += kept.reduction.total.keys;
-      fmt::print("{:<42} {:>4} {:>5} {:>7} {:>7} {:>5.1f}% {:>8.4f} {:>8.4f} {:>6.2f} {:>6.2f}\n",
-                 path.filename().string(), degrees, spans.size(), free.reduction.total.keys,
-                 kept.reduction.total.keys,
-                 100.0 * (kept.reduction.total.keys - free.reduction.total.keys) /
-                     std::max(free.reduction.total.keys, 1),
-                 contact_error(kept.reduction, spans),
-                 settings.contacts.tolerance_for(clip->skeleton), free.seconds, kept.seconds);
+      fmt::print(
+          "{:<42} {:>4} {:>5} {:>7} {:>7} {:>5.1f}% {:>8.4f} {:>8.4f} {:>6.2f} {:>6.2f} {:>8.3g} "
+          "{:>8.3g} {:>8.3g}\n",
+          path.filename().string(), degrees, spans.size(), free.reduction.total.keys,
+          kept.reduction.total.keys,
+          100.0 * (kept.reduction.total.keys - free.reduction.total.keys) /
+              std::max(free.reduction.total.keys, 1),
+          contact_error(kept.reduction, spans), contacts ? contacts->tolerance : 0.0, free.seconds,
+          kept.seconds, skating(contacts, false), skating(free.reduction.contacts, true),
+          skating(contacts, true));
     }
     clips.emplace_back(path.filename().string(), std::move(*clip));
   }
